@@ -1,5 +1,6 @@
 #pragma once
-// Counter-based random numbers: Random123 Philox4x64-10. A draw is a pure function of its key and
+// Counter-based random numbers: Random123 Philox4x64-10 (core::Philox) and Philox4x32-10
+// (core::Philox4x32, for hot paths that need only 32 bits per number). A draw is a pure function of its key and
 // counter, (seed, stream) and (a, b) -- e.g. a = step or cycle, b = global grid index, mode index or
 // particle id -- so a run gives the same numbers on any number of ranks, in any order, and after a
 // restart (no generator state to save).
@@ -8,7 +9,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
 
+#include "core/error.hpp"
 #include "core/units.hpp"
 
 namespace core {
@@ -58,6 +61,40 @@ class Philox {
 
  private:
   r123::Philox4x64::key_type m_key;
+};
+
+// Philox4x32-10: four 32-bit words per call, several times cheaper per call than Philox4x64-10 and
+// vectorisable with 32-bit lanes. Same contract as Philox: a pure function of (seed, stream) and the
+// counter (a, b). The 64-bit key packs seed (< 2^53, which the scene's seed range guarantees) and
+// stream (< 2^11) injectively: key = {seed bits 0-31, seed bits 32-52 | stream << 21}. The counter
+// words are {b bits 0-31, b bits 32-63, a bits 0-31, a bits 32-63}. key() and counter() expose the
+// layout so that a block (SIMD) implementation can reproduce bits() exactly.
+class Philox4x32 {
+ public:
+  static constexpr std::uint64_t seed_limit = std::uint64_t(1) << 53;
+
+  Philox4x32(std::uint64_t seed, Stream stream) {
+    const auto st = static_cast<std::uint64_t>(stream);
+    if (seed >= seed_limit || st >= (1u << 11))
+      throw Error("Philox4x32: seed " + std::to_string(seed) + " must be < 2^53 (stream < 2^11)");
+    m_key = {{static_cast<std::uint32_t>(seed),
+              static_cast<std::uint32_t>(seed >> 32) | static_cast<std::uint32_t>(st << 21)}};
+  }
+
+  const r123::Philox4x32::key_type& key() const { return m_key; }
+  static r123::Philox4x32::ctr_type counter(std::uint64_t a, std::uint64_t b) {
+    return {{static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(b >> 32), static_cast<std::uint32_t>(a),
+             static_cast<std::uint32_t>(a >> 32)}};
+  }
+
+  std::array<std::uint32_t, 4> bits(std::uint64_t a, std::uint64_t b) const {
+    r123::Philox4x32 gen;
+    auto r = gen(counter(a, b), m_key);
+    return {r[0], r[1], r[2], r[3]};
+  }
+
+ private:
+  r123::Philox4x32::key_type m_key;
 };
 
 }  // namespace core
