@@ -28,6 +28,7 @@ for g in $GAMMAS; do
     -output "$dir" "${RESTART[@]}" -progress_interval 120 ${OPTS:-} -log_view ":$dir/log_view.txt" \
     >"$dir/log.txt" 2>&1 || { echo "  failed (see $dir/log.txt)"; }
 done
+"$SHAKER_PYTHON" "$SHAKER_ROOT/tools/md_onset.py" "$OUTDIR"
 if [ "${FIT:-1}" = 1 ]; then
   mpiexec -n 2 --oversubscribe "$SHAKER_BUILD/bin/shaker-fit" -fit_data "$OUTDIR" -output "$OUTDIR/fit" ${FIT_OPTS:-}
   "$SHAKER_PYTHON" "$SHAKER_ROOT/tools/sh_fit_plot.py" "$OUTDIR/fit"
