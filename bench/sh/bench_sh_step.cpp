@@ -3,7 +3,10 @@
 // For each square grid: the median time of a forward + backward transform pair of sh::SlabFft (the
 // rank-independent transform the solver uses), of plain fftw_mpi r2c/c2r 2D transforms with transposed
 // output (FFTW_ESTIMATE and FFTW_MEASURE), and of one solver step without noise (F = 0) and with noise
-// (F = 1.2e-2, the paper's value). Ratios: step / FFT pair (target <= 1.3), SlabFft / fftw_mpi.
+// (F = 1.2e-2, the paper's value) with each noise generator (-sh_noise_generator philox4x32, the
+// default, and the original philox4x64), and the noise draws alone (all local columns of one step) for
+// philox4x32 with the AVX2 and the generic kernel and for philox4x64. Ratios: step / FFT pair (target
+// <= 1.3), SlabFft / fftw_mpi.
 #include <fftw3-mpi.h>
 #include <mpi.h>
 
@@ -14,6 +17,7 @@
 #include <vector>
 
 #include "core/units.hpp"
+#include "sh/noise.hpp"
 #include "sh/solver.hpp"
 
 namespace {
@@ -82,8 +86,9 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) grids.push_back(std::atoi(argv[i]));
   if (grids.empty()) grids = {42, 1024};
   if (rank == 0)
-    std::printf("%6s %5s %12s %12s %12s %12s %12s %9s %9s %9s %10s\n", "grid", "ranks", "fft_pair_s", "fftw_mpi_est",
-                "fftw_mpi_meas", "step_F0_s", "step_F_s", "F0/fft", "F/fft", "ours/fftw", "steps/s");
+    std::printf("%6s %5s %11s %11s %11s %11s %11s %11s %11s %11s %11s %7s %7s %7s %9s %9s\n", "grid", "ranks",
+                "fft_pair_s", "fftw_est", "fftw_meas", "step_F0_s", "step_F32_s", "step_F64_s", "noise32", "noise32gen",
+                "noise64", "F0/fft", "F32/fft", "F64/fft", "ours/fftw", "steps/s");
   for (int n : grids) {
     const int iters = std::max(1, int(2e6 / (double(n) * n)));
     const int reps = 15;
@@ -96,8 +101,27 @@ int main(int argc, char** argv) {
     sh::Solver quiet(comm, set);
     quiet.set_random(0.1);
     set.noise = 1.2e-2;
+    set.noise_generator = sh::NoiseGenerator::philox4x32;
     sh::Solver noisy(comm, set);
     noisy.set_random(0.1);
+    set.noise_generator = sh::NoiseGenerator::philox4x64;
+    sh::Solver noisy64(comm, set);
+    noisy64.set_random(0.1);
+    // The noise of one step alone (every local column), as the solver draws it.
+    const core::Philox4x32 rng32(1, core::Stream::sh_noise);
+    const core::Philox rng64(1, core::Stream::sh_noise);
+    std::vector<sh::Complex> xi(static_cast<std::size_t>(n));
+    std::uint64_t draw_step = 0;
+    auto draw = [&](int which) {
+      const sh::SlabFft& f = noisy.fft();
+      for (int ml = 0; ml < f.cols(); ++ml) {
+        const int m = f.col_start() + ml;
+        if (which == 0) sh::draw_column_noise(rng32, draw_step, n, n, m, xi.data(), sh::best_isa());
+        if (which == 1) sh::draw_column_noise(rng32, draw_step, n, n, m, xi.data(), sh::Isa::generic);
+        if (which == 2) sh::draw_column_noise(rng64, draw_step, n, n, m, xi.data());
+      }
+      ++draw_step;
+    };
     auto spec = quiet.fft().make_spectrum();
     sh::SlabFft& fft = quiet.fft();
     fft.forward(spec.data());
@@ -108,10 +132,14 @@ int main(int argc, char** argv) {
                                fft.backward(spec.data());
                                fft.forward(spec.data());
                              },
-                             [&] { est.run(); }, [&] { meas.run(); }, [&] { quiet.step(); }, [&] { noisy.step(); }});
+                             [&] { est.run(); }, [&] { meas.run(); }, [&] { quiet.step(); }, [&] { noisy.step(); },
+                             [&] { noisy64.step(); }, [&] { draw(0); }, [&] { draw(1); }, [&] { draw(2); }});
     if (rank == 0)
-      std::printf("%6d %5d %12.4g %12.4g %12.4g %12.4g %12.4g %9.3f %9.3f %9.3f %10.4g\n", n, size, t[0], t[1], t[2],
-                  t[3], t[4], t[3] / t[0], t[4] / t[0], t[0] / std::min(t[1], t[2]), 1.0 / t[4]);
+      std::printf(
+          "%6d %5d %11.4g %11.4g %11.4g %11.4g %11.4g %11.4g %11.4g %11.4g %11.4g %7.3f %7.3f %7.3f %9.3f %9.4g\n", n,
+          size, t[0], t[1], t[2], t[3], t[4], t[5], t[6], t[7], t[8], t[3] / t[0], t[4] / t[0], t[5] / t[0],
+          t[0] / std::min(t[1], t[2]), 1.0 / t[4]);
+    if (rank == 0 && n == grids.back()) std::printf("noise kernel: %s\n", sh::isa_name(sh::best_isa()).c_str());
   }
   fftw_mpi_cleanup();
   MPI_Finalize();

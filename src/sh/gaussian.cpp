@@ -1,6 +1,11 @@
 #include "sh/gaussian.hpp"
 
 #include <cmath>
+#include <cstring>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace sh {
 
@@ -13,6 +18,9 @@ constexpr double layer_area = 0.00492867323399;  // area of each layer and of th
 struct Tables {
   double x[layers + 1];  // layer edges: x[0] = base strip width, x[1] = r, decreasing to x[256] = 0
   double f[layers + 1];  // exp(-x^2/2) at the edges
+  // 32-bit words: the rectangle test of layer i, (m 2^-23) x[i] < x[i+1] for the 23-bit uniform m, is
+  // exactly m < k32[i] (the product is monotone in m, so k32[i] is the first m that fails it).
+  std::int32_t k32[layers];
   Tables() {
     const double fr = std::exp(-0.5 * tail_r * tail_r);
     x[0] = layer_area / fr;
@@ -21,6 +29,17 @@ struct Tables {
       x[i] = std::sqrt(-2.0 * std::log(layer_area / x[i - 1] + std::exp(-0.5 * x[i - 1] * x[i - 1])));
     x[layers] = 0.0;
     for (int i = 0; i <= layers; ++i) f[i] = std::exp(-0.5 * x[i] * x[i]);
+    for (int i = 0; i < layers; ++i) {
+      std::int32_t lo = 0, hi = std::int32_t(1) << 23;  // the first failing m lies in [lo, hi]
+      while (lo < hi) {
+        const std::int32_t mid = lo + (hi - lo) / 2;
+        if (double(mid) * 0x1.0p-23 * x[i] < x[i + 1])
+          lo = mid + 1;
+        else
+          hi = mid;
+      }
+      k32[i] = lo;
+    }
   }
 };
 
@@ -76,6 +95,340 @@ std::array<double, 4> ziggurat_normals(const core::Philox& rng, std::uint64_t a,
     for (int k = 0; k < 4; ++k)
       if (rejected & (1 << k)) z[k] = ziggurat_slow(rng, a, b, k, w[k]);
   return z;
+}
+
+// ---- Philox4x32 words (32 bits per normal) ----
+
+namespace {
+
+// A uniform from 53 bits of two words, in [0, 1) and (0, 1].
+inline std::uint64_t join53(std::uint32_t hi, std::uint32_t lo) {
+  return (std::uint64_t(hi) << 21) | (lo >> 11);
+}
+inline double unit53(std::uint64_t m) {
+  return double(std::int64_t(m)) * 0x1.0p-53;
+}
+inline double unit53_open(std::uint64_t m) {
+  return (double(std::int64_t(m)) + 1.0) * 0x1.0p-53;
+}
+
+// The value of word w in its layer and whether it passes the rectangle test. The SIMD kernel does the
+// same operations (int -> double, * 2^-23, * x[i], sign) in the same order.
+inline bool fast32(const Tables& t, std::uint32_t w, double& z) {
+  const std::uint32_t i = w & 0xff;
+  const std::int32_t m = std::int32_t(w >> 9);
+  const double x = double(m) * 0x1.0p-23 * t.x[i];
+  // The sign by flipping bit 63 (a branch here would mispredict half the time).
+  std::uint64_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  bits ^= std::uint64_t(w & 0x100) << 55;
+  std::memcpy(&z, &bits, sizeof z);
+  return m < t.k32[i];
+}
+
+// Normal k of counter (a, b) whose word w failed the rectangle test. Attempt s takes its wedge/tail
+// uniforms from counter (a, b + (8 s + 2 k) 2^52) and, if rejected again, its next word from
+// (a, b + (8 s + 2 k + 1) 2^52). (Slots repeat only after 511 consecutive rejections, probability
+// 0.012^511.)
+double slow32(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b, int k, std::uint32_t w) {
+  const Tables& t = tables();
+  for (std::uint64_t attempt = 1;; ++attempt) {
+    double z;
+    if (fast32(t, w, z)) return z;  // (a retry word can be accepted at once)
+    const std::uint32_t i = w & 0xff;
+    const double x = std::fabs(z);
+    const std::uint64_t slot = 8 * attempt + 2 * std::uint64_t(k);
+    const auto u = rng.bits(a, b + (slot << 52));
+    if (i == 0) {  // the base strip beyond r: sample the tail exactly (Marsaglia 1964)
+      const double xx = -std::log(unit53_open(join53(u[0], u[1]))) / tail_r;
+      const double yy = -std::log(unit53_open(join53(u[2], u[3])));
+      if (2.0 * yy > xx * xx) return (w & 0x100) ? -(tail_r + xx) : tail_r + xx;
+    } else if (t.f[i + 1] + unit53(join53(u[0], u[1])) * (t.f[i] - t.f[i + 1]) < std::exp(-0.5 * x * x)) {
+      return z;
+    }
+    w = rng.bits(a, b + ((slot + 1) << 52))[0];
+  }
+}
+
+inline void normals32(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b, double* z) {
+  const Tables& t = tables();
+  const auto w = rng.bits(a, b);
+  for (int k = 0; k < 4; ++k)
+    if (!fast32(t, w[k], z[k])) z[k] = slow32(rng, a, b, k, w[k]);
+}
+
+void block_generic(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0, std::size_t count, double* out) {
+  for (std::size_t j = 0; j < count; ++j) normals32(rng, a, b0 + j, out + 4 * j);
+}
+
+#if defined(__x86_64__)
+constexpr std::uint32_t philox_m0 = 0xD2511F53, philox_m1 = 0xCD9E8D57;  // Random123's Philox4x32 constants
+constexpr std::uint32_t philox_w0 = 0x9E3779B9, philox_w1 = 0xBB67AE85;
+
+// hi and lo halves of the 32 x 32 -> 64-bit products m x, 8 lanes.
+__attribute__((target("avx2"), always_inline)) inline void mulhilo8(__m256i m, __m256i x, __m256i& hi, __m256i& lo) {
+  const __m256i even = _mm256_mul_epu32(x, m);                        // lanes 0, 2, 4, 6
+  const __m256i odd = _mm256_mul_epu32(_mm256_srli_epi64(x, 32), m);  // lanes 1, 3, 5, 7
+  lo = _mm256_blend_epi32(even, _mm256_slli_epi64(odd, 32), 0xaa);
+  hi = _mm256_blend_epi32(_mm256_srli_epi64(even, 32), odd, 0xaa);
+}
+
+// Normals of one word index for 8 counters: the values (two vectors of 4 lanes) and a bit mask of the
+// lanes that failed the rectangle test.
+__attribute__((target("avx2"), always_inline)) inline unsigned ziggurat8(const Tables& t, __m256i w, __m256d& z_lo,
+                                                                         __m256d& z_hi) {
+  const __m256i layer = _mm256_and_si256(w, _mm256_set1_epi32(0xff));
+  const __m256i m = _mm256_srli_epi32(w, 9);
+  const __m256i accept = _mm256_cmpgt_epi32(
+      _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), t.k32, layer, _mm256_set1_epi32(-1), 4), m);
+  const __m256i sign = _mm256_slli_epi32(_mm256_and_si256(w, _mm256_set1_epi32(0x100)), 23);  // bit 31
+  const __m256d scale = _mm256_set1_pd(0x1.0p-23);
+  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+  const __m128i m_lo = _mm256_castsi256_si128(m), m_hi = _mm256_extracti128_si256(m, 1);
+  const __m128i l_lo = _mm256_castsi256_si128(layer), l_hi = _mm256_extracti128_si256(layer, 1);
+  // Sign bit 31 of each 32-bit lane -> bit 63 of each double.
+  const __m256i s_lo = _mm256_slli_epi64(_mm256_cvtepu32_epi64(_mm256_castsi256_si128(sign)), 32);
+  const __m256i s_hi = _mm256_slli_epi64(_mm256_cvtepu32_epi64(_mm256_extracti128_si256(sign, 1)), 32);
+  const __m256d x_lo = _mm256_mul_pd(_mm256_mul_pd(_mm256_cvtepi32_pd(m_lo), scale),
+                                     _mm256_mask_i32gather_pd(_mm256_setzero_pd(), t.x, l_lo, all, 8));
+  const __m256d x_hi = _mm256_mul_pd(_mm256_mul_pd(_mm256_cvtepi32_pd(m_hi), scale),
+                                     _mm256_mask_i32gather_pd(_mm256_setzero_pd(), t.x, l_hi, all, 8));
+  z_lo = _mm256_xor_pd(x_lo, _mm256_castsi256_pd(s_lo));
+  z_hi = _mm256_xor_pd(x_hi, _mm256_castsi256_pd(s_hi));
+  return ~unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(accept))) & 0xffu;
+}
+
+// out[4 j + k] for 4 counters from rows r_k (lane j = counter j): a 4 x 4 transpose.
+__attribute__((target("avx2"), always_inline)) inline void store4x4(double* out, __m256d r0, __m256d r1, __m256d r2,
+                                                                    __m256d r3) {
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  _mm256_storeu_pd(out + 0, _mm256_permute2f128_pd(t0, t2, 0x20));
+  _mm256_storeu_pd(out + 4, _mm256_permute2f128_pd(t1, t3, 0x20));
+  _mm256_storeu_pd(out + 8, _mm256_permute2f128_pd(t0, t2, 0x31));
+  _mm256_storeu_pd(out + 12, _mm256_permute2f128_pd(t1, t3, 0x31));
+}
+
+// Philox4x32-10 for 8 consecutive counters per iteration (the low counter word must not wrap inside
+// the block: the caller checks), then the ziggurat's fast path; the few failed words go to slow32.
+__attribute__((target("avx2"))) void block_avx2(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0,
+                                                std::size_t count, double* out) {
+  const Tables& t = tables();
+  const auto key = rng.key();
+  const auto c0 = core::Philox4x32::counter(a, b0);
+  const __m256i m0 = _mm256_set1_epi32(int(philox_m0)), m1 = _mm256_set1_epi32(int(philox_m1));
+  __m256i k0[10], k1[10];
+  for (int r = 0; r < 10; ++r) {
+    k0[r] = _mm256_set1_epi32(int(key[0] + std::uint32_t(r) * philox_w0));
+    k1[r] = _mm256_set1_epi32(int(key[1] + std::uint32_t(r) * philox_w1));
+  }
+  const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const std::size_t full = count & ~std::size_t(7);
+  for (std::size_t c = 0; c < full; c += 8) {
+    __m256i x0 = _mm256_add_epi32(_mm256_set1_epi32(int(c0[0] + std::uint32_t(c))), iota);
+    __m256i x1 = _mm256_set1_epi32(int(c0[1])), x2 = _mm256_set1_epi32(int(c0[2]));
+    __m256i x3 = _mm256_set1_epi32(int(c0[3]));
+    for (int r = 0; r < 10; ++r) {
+      __m256i hi0, lo0, hi1, lo1;
+      mulhilo8(m0, x0, hi0, lo0);
+      mulhilo8(m1, x2, hi1, lo1);
+      x0 = _mm256_xor_si256(_mm256_xor_si256(hi1, x1), k0[r]);
+      x1 = lo1;
+      x2 = _mm256_xor_si256(_mm256_xor_si256(hi0, x3), k1[r]);
+      x3 = lo0;
+    }
+    __m256d z[4][2];
+    unsigned rej[4];
+    rej[0] = ziggurat8(t, x0, z[0][0], z[0][1]);
+    rej[1] = ziggurat8(t, x1, z[1][0], z[1][1]);
+    rej[2] = ziggurat8(t, x2, z[2][0], z[2][1]);
+    rej[3] = ziggurat8(t, x3, z[3][0], z[3][1]);
+    double* o = out + 4 * c;
+    store4x4(o, z[0][0], z[1][0], z[2][0], z[3][0]);
+    store4x4(o + 16, z[0][1], z[1][1], z[2][1], z[3][1]);
+    if (rej[0] | rej[1] | rej[2] | rej[3]) {
+      alignas(32) std::uint32_t w[4][8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(w[0]), x0);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(w[1]), x1);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(w[2]), x2);
+      _mm256_store_si256(reinterpret_cast<__m256i*>(w[3]), x3);
+      for (int k = 0; k < 4; ++k)
+        for (unsigned bits = rej[k]; bits; bits &= bits - 1) {
+          const int j = __builtin_ctz(bits);
+          o[4 * j + k] = slow32(rng, a, b0 + c + std::size_t(j), k, w[k][j]);
+        }
+    }
+  }
+  block_generic(rng, a, b0 + full, count - full, out + 4 * full);
+}
+
+// The same for 16 counters per iteration with AVX-512F. The failed words are not handled inside the
+// loop (that branch would be taken by half of the iterations, at random): their output positions and
+// words are appended branch-free to a list (compress-store) and finished after the loop.
+// GCC 12 warns falsely about the _mm512_undefined_*() placeholders inside its own AVX-512 intrinsics
+// (GCC bug 105593); nothing here reads an uninitialised value.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#define SH_AVX512 __attribute__((target("avx512f")))
+SH_AVX512 __attribute__((always_inline)) inline void mulhilo16(__m512i m, __m512i x, __m512i& hi, __m512i& lo) {
+  const __m512i even = _mm512_mul_epu32(x, m);
+  const __m512i odd = _mm512_mul_epu32(_mm512_srli_epi64(x, 32), m);
+  lo = _mm512_mask_blend_epi32(0xaaaa, even, _mm512_slli_epi64(odd, 32));
+  hi = _mm512_mask_blend_epi32(0xaaaa, _mm512_srli_epi64(even, 32), odd);
+}
+
+// Values of 16 words (lanes 0-7 in z_lo, 8-15 in z_hi) and the mask of those that failed.
+SH_AVX512 __attribute__((always_inline)) inline __mmask16 ziggurat16(const Tables& t, __m512i w, __m512d& z_lo,
+                                                                     __m512d& z_hi) {
+  const __m512i layer = _mm512_and_si512(w, _mm512_set1_epi32(0xff));
+  const __m512i m = _mm512_srli_epi32(w, 9);
+  const __mmask16 accept = _mm512_cmpgt_epi32_mask(_mm512_i32gather_epi32(layer, t.k32, 4), m);
+  const __m512i sign = _mm512_slli_epi32(_mm512_and_si512(w, _mm512_set1_epi32(0x100)), 23);  // bit 31
+  const __m512d scale = _mm512_set1_pd(0x1.0p-23);
+  const __m256i m_lo = _mm512_castsi512_si256(m), m_hi = _mm512_extracti64x4_epi64(m, 1);
+  const __m256i l_lo = _mm512_castsi512_si256(layer), l_hi = _mm512_extracti64x4_epi64(layer, 1);
+  const __m512i s_lo = _mm512_slli_epi64(_mm512_cvtepu32_epi64(_mm512_castsi512_si256(sign)), 32);
+  const __m512i s_hi = _mm512_slli_epi64(_mm512_cvtepu32_epi64(_mm512_extracti64x4_epi64(sign, 1)), 32);
+  const __m512d x_lo = _mm512_mul_pd(_mm512_mul_pd(_mm512_cvtepi32_pd(m_lo), scale), _mm512_i32gather_pd(l_lo, t.x, 8));
+  const __m512d x_hi = _mm512_mul_pd(_mm512_mul_pd(_mm512_cvtepi32_pd(m_hi), scale), _mm512_i32gather_pd(l_hi, t.x, 8));
+  z_lo = _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(x_lo), s_lo));
+  z_hi = _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(x_hi), s_hi));
+  return __mmask16(~accept);
+}
+
+// out[4 j + k] for 8 counters from rows r_k (lane j = counter j).
+SH_AVX512 __attribute__((always_inline)) inline void store4x8(double* out, __m512d r0, __m512d r1, __m512d r2,
+                                                              __m512d r3) {
+  // (r0[j], r1[j]) pairs for j = 0..3 and 4..7, then the pairs of (r2, r3) interleaved with them.
+  const __m512i pair_lo = _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11),
+                pair_hi = _mm512_setr_epi64(4, 12, 5, 13, 6, 14, 7, 15);
+  const __m512i quad_a = _mm512_setr_epi64(0, 1, 8, 9, 2, 3, 10, 11),
+                quad_b = _mm512_setr_epi64(4, 5, 12, 13, 6, 7, 14, 15);
+  const __m512d a_lo = _mm512_permutex2var_pd(r0, pair_lo, r1), a_hi = _mm512_permutex2var_pd(r0, pair_hi, r1);
+  const __m512d b_lo = _mm512_permutex2var_pd(r2, pair_lo, r3), b_hi = _mm512_permutex2var_pd(r2, pair_hi, r3);
+  _mm512_storeu_pd(out + 0, _mm512_permutex2var_pd(a_lo, quad_a, b_lo));
+  _mm512_storeu_pd(out + 8, _mm512_permutex2var_pd(a_lo, quad_b, b_lo));
+  _mm512_storeu_pd(out + 16, _mm512_permutex2var_pd(a_hi, quad_a, b_hi));
+  _mm512_storeu_pd(out + 24, _mm512_permutex2var_pd(a_hi, quad_b, b_hi));
+}
+
+SH_AVX512 void block_avx512(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0, std::size_t count,
+                            double* out) {
+  const Tables& t = tables();
+  const auto key = rng.key();
+  const auto c0 = core::Philox4x32::counter(a, b0);
+  const __m512i m0 = _mm512_set1_epi32(int(philox_m0)), m1 = _mm512_set1_epi32(int(philox_m1));
+  __m512i k0[10], k1[10];
+  for (int r = 0; r < 10; ++r) {
+    k0[r] = _mm512_set1_epi32(int(key[0] + std::uint32_t(r) * philox_w0));
+    k1[r] = _mm512_set1_epi32(int(key[1] + std::uint32_t(r) * philox_w1));
+  }
+  const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i pos4 = _mm512_slli_epi32(iota, 2);  // 4 j: output position of word 0 of counter j
+  // Failed words (output position, word) in block order; at most 64 per 16 counters. Position and
+  // count are 32-bit: the caller passes blocks of fewer than 2^29 counters.
+  constexpr std::size_t list_cap = 1024;
+  alignas(64) std::int32_t pos[list_cap + 64];
+  alignas(64) std::uint32_t word[list_cap + 64];
+  std::size_t listed = 0;
+  auto finish = [&] {
+    for (std::size_t l = 0; l < listed; ++l) {
+      const std::size_t p = std::size_t(pos[l]);
+      out[p] = slow32(rng, a, b0 + p / 4, int(p % 4), word[l]);
+    }
+    listed = 0;
+  };
+  const std::size_t full = count & ~std::size_t(15);
+  for (std::size_t c = 0; c < full; c += 16) {
+    __m512i x0 = _mm512_add_epi32(_mm512_set1_epi32(int(c0[0] + std::uint32_t(c))), iota);
+    __m512i x1 = _mm512_set1_epi32(int(c0[1])), x2 = _mm512_set1_epi32(int(c0[2]));
+    __m512i x3 = _mm512_set1_epi32(int(c0[3]));
+    for (int r = 0; r < 10; ++r) {
+      __m512i hi0, lo0, hi1, lo1;
+      mulhilo16(m0, x0, hi0, lo0);
+      mulhilo16(m1, x2, hi1, lo1);
+      x0 = _mm512_xor_si512(_mm512_xor_si512(hi1, x1), k0[r]);
+      x1 = lo1;
+      x2 = _mm512_xor_si512(_mm512_xor_si512(hi0, x3), k1[r]);
+      x3 = lo0;
+    }
+    const __m512i w[4] = {x0, x1, x2, x3};
+    __m512d z[4][2];
+    double* o = out + 4 * c;
+    const __m512i base = _mm512_add_epi32(pos4, _mm512_set1_epi32(int(4 * c)));
+    for (int k = 0; k < 4; ++k) {
+      const __mmask16 rej = ziggurat16(t, w[k], z[k][0], z[k][1]);
+      _mm512_mask_compressstoreu_epi32(pos + listed, rej, _mm512_add_epi32(base, _mm512_set1_epi32(k)));
+      _mm512_mask_compressstoreu_epi32(word + listed, rej, w[k]);
+      listed += std::size_t(__builtin_popcount(unsigned(rej)));
+    }
+    store4x8(o, z[0][0], z[1][0], z[2][0], z[3][0]);
+    store4x8(o + 32, z[0][1], z[1][1], z[2][1], z[3][1]);
+    if (listed > list_cap) finish();  // (the list is finished after the block's values are stored)
+  }
+  finish();
+  block_generic(rng, a, b0 + full, count - full, out + 4 * full);
+}
+#undef SH_AVX512
+#pragma GCC diagnostic pop
+#endif
+
+}  // namespace
+
+bool isa_available(Isa isa) {
+  switch (isa) {
+    case Isa::generic:
+      return true;
+    case Isa::avx2:
+#if defined(__x86_64__)
+      return __builtin_cpu_supports("avx2");
+#else
+      return false;
+#endif
+    case Isa::avx512:
+#if defined(__x86_64__)
+      return __builtin_cpu_supports("avx512f");
+#else
+      return false;
+#endif
+  }
+  return false;
+}
+
+Isa best_isa() {
+  static const Isa best = isa_available(Isa::avx512) ? Isa::avx512
+                          : isa_available(Isa::avx2) ? Isa::avx2
+                                                     : Isa::generic;
+  return best;
+}
+
+std::string isa_name(Isa isa) {
+  return isa == Isa::avx512 ? "avx512" : isa == Isa::avx2 ? "avx2" : "generic";
+}
+
+std::array<double, 4> ziggurat_normals(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b) {
+  std::array<double, 4> z{};
+  normals32(rng, a, b, z.data());
+  return z;
+}
+
+void ziggurat_normals(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0, std::size_t count, double* out,
+                      Isa isa) {
+#if defined(__x86_64__)
+  // The SIMD kernel keeps the high counter word fixed within a call.
+  const bool no_wrap = (b0 & 0xffffffffu) + count <= (std::uint64_t(1) << 32);
+  const bool small = count < (std::size_t(1) << 29);  // output positions fit 32 bits (avx512)
+  if (isa == Isa::avx512 && no_wrap && small && isa_available(Isa::avx512)) {
+    block_avx512(rng, a, b0, count, out);
+    return;
+  }
+  if (isa == Isa::avx2 && no_wrap && isa_available(Isa::avx2)) {
+    block_avx2(rng, a, b0, count, out);
+    return;
+  }
+#endif
+  (void)isa;
+  block_generic(rng, a, b0, count, out);
 }
 
 }  // namespace sh

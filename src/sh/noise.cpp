@@ -2,9 +2,31 @@
 
 #include <cmath>
 
-#include "sh/gaussian.hpp"
+#include "core/error.hpp"
 
 namespace sh {
+
+NoiseGenerator parse_noise_generator(const std::string& name) {
+  if (name == "philox4x32") return NoiseGenerator::philox4x32;
+  if (name == "philox4x64") return NoiseGenerator::philox4x64;
+  throw core::Error("option -sh_noise_generator = '" + name + "': expected philox4x32 or philox4x64");
+}
+
+std::string noise_generator_name(NoiseGenerator g) {
+  return g == NoiseGenerator::philox4x32 ? "philox4x32" : "philox4x64";
+}
+
+namespace {
+
+// The Hermitian columns: self-conjugate modes real with the full variance, the rest conjugates.
+void make_hermitian(int ny, Complex* xi) {
+  static const double root2 = std::sqrt(2.0);
+  xi[0] = Complex(root2 * xi[0].real(), 0.0);
+  xi[ny / 2] = Complex(root2 * xi[ny / 2].real(), 0.0);
+  for (int n = ny / 2 + 1; n < ny; ++n) xi[n] = std::conj(xi[ny - n]);
+}
+
+}  // namespace
 
 void draw_column_noise(const core::Philox& rng, std::uint64_t step, int nx, int ny, int m, Complex* xi) {
   const std::uint64_t base = std::uint64_t(m) * std::uint64_t(ny);  // even, since ny is even
@@ -15,12 +37,19 @@ void draw_column_noise(const core::Philox& rng, std::uint64_t step, int nx, int 
     xi[n] = Complex(z[0], z[1]);
     if (n + 1 < n_end) xi[n + 1] = Complex(z[2], z[3]);
   }
-  if (hermitian) {
-    static const double root2 = std::sqrt(2.0);
-    xi[0] = Complex(root2 * xi[0].real(), 0.0);
-    xi[ny / 2] = Complex(root2 * xi[ny / 2].real(), 0.0);
-    for (int n = ny / 2 + 1; n < ny; ++n) xi[n] = std::conj(xi[ny - n]);
-  }
+  if (hermitian) make_hermitian(ny, xi);
+}
+
+void draw_column_noise(const core::Philox4x32& rng, std::uint64_t step, int nx, int ny, int m, Complex* xi, Isa isa) {
+  const bool hermitian = (m == 0 || 2 * m == nx);
+  const int n_end = hermitian ? ny / 2 + 1 : ny;  // canonical modes of this column
+  // Counters b0 .. b0 + count - 1 give the modes 0 .. 2 count - 1 in order, as (re, im) pairs of
+  // doubles (std::complex<double> is two doubles, real part first). 2 count <= ny for ny >= 2, so a
+  // Hermitian column's spare normals land in xi too and are overwritten by make_hermitian.
+  const std::uint64_t b0 = std::uint64_t(m) * std::uint64_t(ny) / 2;
+  const std::size_t count = std::size_t(n_end + 1) / 2;
+  ziggurat_normals(rng, step, b0, count, reinterpret_cast<double*>(xi), isa);
+  if (hermitian) make_hermitian(ny, xi);
 }
 
 }  // namespace sh

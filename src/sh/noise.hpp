@@ -8,17 +8,28 @@
 // in units where each of the real and imaginary parts has variance 1 (a self-conjugate mode: a real
 // Gaussian of variance 2). Every value is a pure function of (seed, step, global mode index): the mode
 // (m, n) uses Philox counter (step, (m ny + n)/2), normals 2 (n % 2) and 2 (n % 2) + 1 (ziggurat,
-// sh/gaussian.hpp), and a
-// conjugate mode the counter of its canonical partner (n <= ny/2). So the noise does not depend on the
-// rank count, the rank that owns the column, or the order of the calls. Pure function, no MPI.
+// sh/gaussian.hpp), and a conjugate mode the counter of its canonical partner (n <= ny/2). So the
+// noise does not depend on the rank count, the rank that owns the column, or the order of the calls.
+// The two overloads are the two word sources of -sh_noise_generator (same structure, different
+// realisations). Pure functions, no MPI.
 #include <cstdint>
+#include <string>
 
 #include "core/rng.hpp"
+#include "sh/gaussian.hpp"
 #include "sh/slab_fft.hpp"
 
 namespace sh {
 
+// philox4x32: Philox4x32-10 words, block SIMD ziggurat (default); philox4x64: the original
+// Philox4x64-10 generator (kept selectable for comparisons and for runs made with it).
+enum class NoiseGenerator { philox4x32, philox4x64 };
+NoiseGenerator parse_noise_generator(const std::string& name);  // throws core::Error naming the option
+std::string noise_generator_name(NoiseGenerator g);
+
 // xi[n], n = 0 .. ny - 1, for global kx column m of an nx x ny grid (nx, ny even).
 void draw_column_noise(const core::Philox& rng, std::uint64_t step, int nx, int ny, int m, Complex* xi);
+void draw_column_noise(const core::Philox4x32& rng, std::uint64_t step, int nx, int ny, int m, Complex* xi,
+                       Isa isa = best_isa());
 
 }  // namespace sh

@@ -30,6 +30,9 @@ const core::ParamTable& param_table() {
               Range::closed(0, 100))
         .choice("scheme", "etd1", {"etd1", "etd2", "semi_implicit"},
                 "time integrator: exact linear part + OU noise (etd1, etd2) or linear-implicit Euler")
+        .choice("noise_generator", "philox4x32", {"philox4x32", "philox4x64"},
+                "random words of the noise: Philox4x32-10 with a block (SIMD) ziggurat, 32 bits per normal "
+                "(fast), or the original Philox4x64-10, 64 bits per normal (other realisation, same statistics)")
         .boolean("dealias", false, "2/3-rule truncation of the cubic term (a check; the paper has none)")
         .integer("transient_steps", 8000, "steps", "steps before averaging starts", Range::closed(0, 1e12))
         .restartable()
@@ -84,6 +87,7 @@ RunSettings RunSettings::from_config(const core::Config& cfg) {
   s.dt = cfg.real("sh_dt");
   s.scheme = parse_scheme(cfg.text("sh_scheme"));
   s.dealias = cfg.boolean("sh_dealias");
+  s.noise_generator = parse_noise_generator(cfg.text("sh_noise_generator"));
   s.seed = static_cast<std::uint64_t>(cfg.integer("seed"));
   r.transient_steps = cfg.integer("sh_transient_steps");
   r.average_steps = cfg.integer("sh_average_steps");

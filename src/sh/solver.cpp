@@ -15,7 +15,8 @@ Solver::Solver(MPI_Comm comm, const SolverSettings& s)
     : m_set(s),
       m_fft(comm, s.grid.nx, s.grid.ny),
       m_noise_rng(s.seed, core::Stream::sh_noise),
-      m_init_rng(s.seed, core::Stream::sh_initial) {
+      m_init_rng(s.seed, core::Stream::sh_initial),
+      m_noise_rng32(s.seed, core::Stream::sh_noise) {
   if (!(s.dt > 0)) throw core::Error("SH time step must be positive");
   if (!(s.noise >= 0)) throw core::Error("SH noise strength F must be >= 0");
   const Grid& g = m_set.grid;
@@ -94,36 +95,71 @@ void Solver::nonlinear(Complex* out) {
   m_fft.forward(out);
 }
 
+namespace {
+
+// psi <- e psi + q N (+ q' N_prev) (+ sd xi) for the modes of one column: the common cases get
+// branch-free loops (Prev, Noise fixed) that the compiler vectorises; psi is read and written once.
+template <bool Prev, bool Noise>
+void update_column(int ny, Complex* psi, const Complex* nl, const Complex* nlp, const double* e, const double* q,
+                   const double* qp, const double* sd, const Complex* xi) {
+  for (int n = 0; n < ny; ++n) {
+    double re = e[n] * psi[n].real() + q[n] * nl[n].real();
+    double im = e[n] * psi[n].imag() + q[n] * nl[n].imag();
+    if constexpr (Prev) {
+      re += qp[n] * nlp[n].real();
+      im += qp[n] * nlp[n].imag();
+    }
+    if constexpr (Noise) {
+      re += sd[n] * xi[n].real();
+      im += sd[n] * xi[n].imag();
+    }
+    psi[n] = Complex(re, im);
+  }
+}
+
+}  // namespace
+
 void Solver::step() {
   nonlinear(m_nl.data());
   const bool etd2 = m_set.scheme == Scheme::etd2;
   const bool use_prev = etd2 && m_have_prev;
   const bool first_etd2 = etd2 && !m_have_prev;
   const std::size_t stride = m_fft.spec_stride();
-  const int ny = m_set.grid.ny;
-  Complex* psi = m_psi.data();
-  const Complex* nl = m_nl.data();
-  const Complex* nlp = m_nl_prev.data();
+  const int nx = m_set.grid.nx, ny = m_set.grid.ny;
+  const bool philox32 = m_set.noise_generator == NoiseGenerator::philox4x32;
+  const Isa isa = best_isa();
+  // etd2 has no N^{n-1} on its first step: that step is etd1 (q = dt phi1(L dt)).
+  std::vector<double> q_first;
   for (int ml = 0; ml < m_fft.cols(); ++ml) {
     const int m = m_fft.col_start() + ml;
-    if (m_noisy) draw_column_noise(m_noise_rng, std::uint64_t(m_step), m_set.grid.nx, ny, m, m_xi.data());
+    if (m_noisy) {
+      if (philox32)
+        draw_column_noise(m_noise_rng32, std::uint64_t(m_step), nx, ny, m, m_xi.data(), isa);
+      else
+        draw_column_noise(m_noise_rng, std::uint64_t(m_step), nx, ny, m, m_xi.data());
+    }
     const std::size_t base = std::size_t(ml) * stride;
-    for (int n = 0; n < ny; ++n) {
-      const std::size_t i = base + n;
-      double q = m_q[i];
-      // etd2 has no N^{n-1} on its first step: that step is etd1 (q = dt phi1(L dt)).
-      if (first_etd2) q = m_e[i] == 0 ? 0.0 : m_set.dt * phi1(m_rate[i] * m_set.dt);
-      double re = m_e[i] * psi[i].real() + q * nl[i].real();
-      double im = m_e[i] * psi[i].imag() + q * nl[i].imag();
-      if (use_prev) {
-        re += m_qp[i] * nlp[i].real();
-        im += m_qp[i] * nlp[i].imag();
-      }
-      if (m_noisy) {
-        re += m_sd[i] * m_xi[n].real();
-        im += m_sd[i] * m_xi[n].imag();
-      }
-      psi[i] = Complex(re, im);
+    Complex* psi = m_psi.data() + base;
+    const Complex* nl = m_nl.data() + base;
+    const Complex* nlp = m_nl_prev.data() + base;
+    const double *e = m_e.data() + base, *qp = m_qp.data() + base, *sd = m_sd.data() + base;
+    const double* q = m_q.data() + base;
+    if (first_etd2) {
+      q_first.resize(std::size_t(ny));
+      for (int n = 0; n < ny; ++n) q_first[n] = e[n] == 0 ? 0.0 : m_set.dt * phi1(m_rate[base + n] * m_set.dt);
+      q = q_first.data();
+    }
+    const Complex* xi = m_xi.data();
+    if (use_prev) {
+      if (m_noisy)
+        update_column<true, true>(ny, psi, nl, nlp, e, q, qp, sd, xi);
+      else
+        update_column<true, false>(ny, psi, nl, nlp, e, q, qp, sd, xi);
+    } else {
+      if (m_noisy)
+        update_column<false, true>(ny, psi, nl, nlp, e, q, qp, sd, xi);
+      else
+        update_column<false, false>(ny, psi, nl, nlp, e, q, qp, sd, xi);
     }
   }
   if (etd2) {

@@ -17,6 +17,7 @@
 
 #include "core/rng.hpp"
 #include "sh/grid.hpp"
+#include "sh/noise.hpp"
 #include "sh/slab_fft.hpp"
 #include "sh/time_scheme.hpp"
 
@@ -30,6 +31,7 @@ struct SolverSettings {
   Scheme scheme = Scheme::etd1;
   bool dealias = false;  // 2/3 rule on the cubic term (a check; the paper's scheme has none)
   std::uint64_t seed = 1;
+  NoiseGenerator noise_generator = NoiseGenerator::philox4x32;  // word source of the noise (sh/noise.hpp)
 };
 
 class Solver {
@@ -81,6 +83,7 @@ class Solver {
   SolverSettings m_set;
   SlabFft m_fft;
   core::Philox m_noise_rng, m_init_rng;
+  core::Philox4x32 m_noise_rng32;
   AlignedBuffer<Complex> m_psi, m_nl, m_nl_prev;
   AlignedBuffer<double> m_rate, m_e, m_q, m_qp, m_sd;
   std::vector<Complex> m_xi;

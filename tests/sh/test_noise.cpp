@@ -2,10 +2,13 @@
 // variance against the discrete linear theory (physics.md §C.4, §C.6; validation.md §C6).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <vector>
 
+#include "core/error.hpp"
 #include "pattern/pattern.hpp"
 #include "sh/fit_runner.hpp"
 #include "sh/gaussian.hpp"
@@ -18,15 +21,33 @@
 using sh::Complex;
 using sh::Scheme;
 
-TEST(ShNoise, ColumnsHaveTheStructureOfARealFieldsDft) {
-  const int nx = 12, ny = 10;
-  core::Philox rng(5, core::Stream::sh_noise);
+namespace {
+
+// One column of noise from either generator (the two -sh_noise_generator choices).
+struct ColumnSource {
+  sh::NoiseGenerator gen;
+  core::Philox rng64;
+  core::Philox4x32 rng32;
+  ColumnSource(sh::NoiseGenerator g, std::uint64_t seed)
+      : gen(g), rng64(seed, core::Stream::sh_noise), rng32(seed, core::Stream::sh_noise) {}
+  void operator()(std::uint64_t step, int nx, int ny, int m, Complex* xi) const {
+    if (gen == sh::NoiseGenerator::philox4x32)
+      sh::draw_column_noise(rng32, step, nx, ny, m, xi);
+    else
+      sh::draw_column_noise(rng64, step, nx, ny, m, xi);
+  }
+};
+
+const sh::NoiseGenerator generators[] = {sh::NoiseGenerator::philox4x32, sh::NoiseGenerator::philox4x64};
+
+// Structure, variances and keying of the columns of an nx x ny grid from one generator.
+void columns_have_the_structure_of_a_real_fields_dft(const ColumnSource& draw, int nx, int ny) {
   std::vector<Complex> xi(ny);
   double s_re = 0, s_im = 0, s_self = 0;
   int n_pairs = 0, n_self = 0;
   for (int step = 0; step < 2000; ++step)
     for (int m = 0; m <= nx / 2; ++m) {
-      sh::draw_column_noise(rng, step, nx, ny, m, xi.data());
+      draw(step, nx, ny, m, xi.data());
       const bool herm = (m == 0 || 2 * m == nx);
       for (int n = 0; n < ny; ++n) {
         if (herm && (n == 0 || 2 * n == ny)) {
@@ -51,11 +72,21 @@ TEST(ShNoise, ColumnsHaveTheStructureOfARealFieldsDft) {
   EXPECT_NEAR(s_self / n_self / 2.0, 1.0, 4 * std::sqrt(2.0 / n_self));
   // Keyed, not sequential: the same (step, column) gives the same numbers, another step others.
   std::vector<Complex> a(ny), b(ny), c(ny);
-  sh::draw_column_noise(rng, 17, nx, ny, 3, a.data());
-  sh::draw_column_noise(rng, 18, nx, ny, 3, c.data());
-  sh::draw_column_noise(rng, 17, nx, ny, 3, b.data());
+  draw(17, nx, ny, 3, a.data());
+  draw(18, nx, ny, 3, c.data());
+  draw(17, nx, ny, 3, b.data());
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
+}
+
+}  // namespace
+
+TEST(ShNoise, ColumnsHaveTheStructureOfARealFieldsDft) {
+  for (const auto gen : generators) {
+    SCOPED_TRACE(sh::noise_generator_name(gen));
+    // ny = 10 and 12: Hermitian columns with an odd and an even number of canonical modes.
+    for (const int ny : {10, 12}) columns_have_the_structure_of_a_real_fields_dft(ColumnSource(gen, 5), 12, ny);
+  }
 }
 
 TEST(ShNoise, FourierDrawsAreRealSpaceWhiteNoise) {
@@ -66,31 +97,34 @@ TEST(ShNoise, FourierDrawsAreRealSpaceWhiteNoise) {
   const double s2 = 0.37;
   sh::SlabFft fft(MPI_COMM_WORLD, nx, ny);
   auto spec = fft.make_spectrum();
-  core::Philox rng(11, core::Stream::sh_noise);
   std::vector<Complex> xi(ny);
   const double sd = std::sqrt(double(nx) * ny * s2 / 2);
-  double sum2 = 0, sumx = 0, sumy = 0, count = 0;
-  for (int step = 0; step < steps; ++step) {
-    for (int ml = 0; ml < fft.cols(); ++ml) {
-      sh::draw_column_noise(rng, step, nx, ny, fft.col_start() + ml, xi.data());
-      for (int n = 0; n < ny; ++n) spec[ml * fft.spec_stride() + n] = sd * xi[n];
+  for (const auto gen : generators) {
+    SCOPED_TRACE(sh::noise_generator_name(gen));
+    const ColumnSource draw(gen, 11);
+    double sum2 = 0, sumx = 0, sumy = 0, count = 0;
+    for (int step = 0; step < steps; ++step) {
+      for (int ml = 0; ml < fft.cols(); ++ml) {
+        draw(step, nx, ny, fft.col_start() + ml, xi.data());
+        for (int n = 0; n < ny; ++n) spec[ml * fft.spec_stride() + n] = sd * xi[n];
+      }
+      fft.backward(spec.data());
+      const auto f = fft.gather_real(0);
+      if (testsupport::rank() == 0)
+        for (int j = 0; j < ny; ++j)
+          for (int i = 0; i < nx; ++i) {
+            const double v = f[j * nx + i] / (nx * ny);
+            sum2 += v * v;
+            sumx += v * f[j * nx + (i + 1) % nx] / (nx * ny);
+            sumy += v * f[((j + 1) % ny) * nx + i] / (nx * ny);
+            count += 1;
+          }
     }
-    fft.backward(spec.data());
-    const auto f = fft.gather_real(0);
-    if (testsupport::rank() == 0)
-      for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-          const double v = f[j * nx + i] / (nx * ny);
-          sum2 += v * v;
-          sumx += v * f[j * nx + (i + 1) % nx] / (nx * ny);
-          sumy += v * f[((j + 1) % ny) * nx + i] / (nx * ny);
-          count += 1;
-        }
-  }
-  if (testsupport::rank() == 0) {
-    EXPECT_NEAR(sum2 / count / s2, 1.0, 4 * std::sqrt(2.0 / count));
-    EXPECT_NEAR(sumx / count / s2, 0.0, 4 / std::sqrt(count));
-    EXPECT_NEAR(sumy / count / s2, 0.0, 4 / std::sqrt(count));
+    if (testsupport::rank() == 0) {
+      EXPECT_NEAR(sum2 / count / s2, 1.0, 4 * std::sqrt(2.0 / count));
+      EXPECT_NEAR(sumx / count / s2, 0.0, 4 / std::sqrt(count));
+      EXPECT_NEAR(sumy / count / s2, 0.0, 4 / std::sqrt(count));
+    }
   }
 }
 
@@ -175,43 +209,179 @@ TEST(ShNoise, LinearRegimeMatchesTheDiscreteLinearTheory) {
   }
 }
 
-TEST(ShNoise, ZigguratNormalsAreStandardNormal) {
-  // 4e6 draws: moments to 4 sigma of their estimators, and a chi^2 test of the histogram against the
-  // exact normal CDF on 48 bins over [-6, 6] plus the two outer tails (dof 49: pass below 49 + 6 sqrt(98)).
-  core::Philox rng(13, core::Stream::sh_noise);
-  const long calls = 1000000;
-  const double n = 4.0 * calls;
-  double s1 = 0, s2 = 0, s4 = 0;
-  const int bins = 48;
-  std::vector<double> count(bins + 2, 0.0);
-  for (long c = 0; c < calls; ++c) {
-    const auto z = sh::ziggurat_normals(rng, 7, std::uint64_t(c));
-    for (double v : z) {
-      s1 += v;
-      s2 += v * v;
-      s4 += v * v * v * v;
-      const int b = v < -6 ? 0 : v >= 6 ? bins + 1 : 1 + int((v + 6) / 12 * bins);
-      count[b] += 1;
+namespace {
+
+// Streaming checks of a standard normal sample: moments to 4 standard errors of their estimators, a
+// chi^2 test of the histogram against the exact normal CDF on 48 bins over [-6, 6] plus the two outer
+// tails (dof 49: pass below 49 + 6 sqrt(98)), and tail counts against their binomial standard errors.
+class NormalSample {
+ public:
+  static constexpr int bins = 48;
+  void add(double v) {
+    s1 += v;
+    s2 += v * v;
+    const double v4 = v * v * v * v;
+    s4 += v4;
+    s6 += v4 * v * v;
+    n += 1;
+    const int b = v < -6 ? 0 : v >= 6 ? bins + 1 : 1 + int((v + 6) / 12 * bins);
+    count[b] += 1;
+    for (int t = 0; t < 3; ++t) {
+      above[t] += v > tails[t];
+      below[t] += v < -tails[t];
     }
   }
-  EXPECT_NEAR(s1 / n, 0.0, 4 / std::sqrt(n));
-  EXPECT_NEAR(s2 / n, 1.0, 4 * std::sqrt(2 / n));
-  EXPECT_NEAR(s4 / n, 3.0, 4 * std::sqrt(96 / n));  // Var(z^4) = 105 - 9 = 96
-  auto cdf = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
-  double chi2 = 0;
-  for (int b = 0; b < bins + 2; ++b) {
-    const double lo = b == 0 ? -INFINITY : -6 + 12.0 * (b - 1) / bins;
-    const double hi = b == bins + 1 ? INFINITY : -6 + 12.0 * b / bins;
-    const double expect = n * (cdf(hi) - cdf(lo));
-    if (expect > 5) chi2 += (count[b] - expect) * (count[b] - expect) / expect;
+  void check(bool sixth_moment) const {
+    EXPECT_NEAR(s1 / n, 0.0, 4 / std::sqrt(n));
+    EXPECT_NEAR(s2 / n, 1.0, 4 * std::sqrt(2 / n));
+    EXPECT_NEAR(s4 / n, 3.0, 4 * std::sqrt(96 / n));  // Var(z^4) = 105 - 9 = 96
+    if (sixth_moment) {
+      EXPECT_NEAR(s6 / n, 15.0, 4 * std::sqrt(10170 / n));  // Var(z^6) = 10395 - 225
+    }
+    auto cdf = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+    double chi2 = 0;
+    for (int b = 0; b < bins + 2; ++b) {
+      const double lo = b == 0 ? -INFINITY : -6 + 12.0 * (b - 1) / bins;
+      const double hi = b == bins + 1 ? INFINITY : -6 + 12.0 * b / bins;
+      const double expect = n * (cdf(hi) - cdf(lo));
+      if (expect > 5) chi2 += (count[b] - expect) * (count[b] - expect) / expect;
+    }
+    EXPECT_LT(chi2, 49 + 6 * std::sqrt(98.0));
+    // Each side of each tail (the ziggurat's base strip beyond r = 3.654 is sampled by its own branch).
+    for (int t = 0; t < 3; ++t) {
+      const double p = 0.5 * std::erfc(tails[t] / std::sqrt(2.0));
+      const double tol = 4 * std::sqrt(n * p * (1 - p));
+      if (n * p < 25) continue;  // too few expected counts for a normal approximation
+      EXPECT_NEAR(above[t], n * p, tol) << "P(z > " << tails[t] << ")";
+      EXPECT_NEAR(below[t], n * p, tol) << "P(z < -" << tails[t] << ")";
+    }
   }
-  EXPECT_LT(chi2, 49 + 6 * std::sqrt(98.0));
-  // The tail beyond the ziggurat's base strip (|z| > 3.654) is sampled by its own branch.
-  double tail = 0;
-  for (long c = 0; c < calls; ++c)
-    for (double v : sh::ziggurat_normals(rng, 8, std::uint64_t(c))) tail += std::fabs(v) > 3.6541528853610088;
-  const double p_tail = std::erfc(3.6541528853610088 / std::sqrt(2.0));
-  EXPECT_NEAR(tail, n * p_tail, 4 * std::sqrt(n * p_tail));
+  double size() const { return n; }
+
+ private:
+  static constexpr double tails[3] = {3.6541528853610088, 4.0, 4.5};
+  double s1 = 0, s2 = 0, s4 = 0, s6 = 0, n = 0;
+  std::vector<double> count = std::vector<double>(bins + 2, 0.0);
+  double above[3] = {0, 0, 0}, below[3] = {0, 0, 0};
+};
+
+}  // namespace
+
+TEST(ShNoise, ZigguratNormalsAreStandardNormal) {
+  // The philox4x64 generator, 4e6 draws.
+  core::Philox rng(13, core::Stream::sh_noise);
+  NormalSample sample;
+  for (long c = 0; c < 1000000; ++c)
+    for (double v : sh::ziggurat_normals(rng, 7, std::uint64_t(c))) sample.add(v);
+  sample.check(false);
+}
+
+TEST(ShNoise, Philox4x32IsRandom123WithTheDocumentedKeyAndCounter) {
+  // Random123's known-answer vectors for Philox4x32-10 (kat_vectors), reached through the documented
+  // packing key = {seed bits 0-31, seed bits 32-52 | stream << 21}, counter = {b lo, b hi, a lo, a hi}.
+  struct Kat {
+    std::uint64_t seed, stream, a, b;
+    std::array<std::uint32_t, 4> words;
+  };
+  const Kat kats[] = {{0, 0, 0, 0, {0x6627e8d5, 0xe169c58d, 0xbc57ac4c, 0x9b00dbd8}},
+                      {(std::uint64_t(1) << 53) - 1,
+                       2047,
+                       ~std::uint64_t(0),
+                       ~std::uint64_t(0),
+                       {0x408f276d, 0x41c83b0e, 0xa20bc7c6, 0x6d5451fd}},
+                      {0x1f31d0a4093822,
+                       0x299f31d0 >> 21,
+                       0x0370734413198a2e,
+                       0x85a308d3243f6a88,
+                       {0xd16cfe09, 0x94fdcceb, 0x5001e420, 0x24126ea1}}};
+  for (const Kat& k : kats) {
+    const core::Philox4x32 rng(k.seed, static_cast<core::Stream>(k.stream));
+    EXPECT_EQ(rng.bits(k.a, k.b), k.words) << "seed " << k.seed;
+  }
+  // Seed and stream both reach the key; the two counter halves are not interchangeable.
+  const core::Philox4x32 a(7, core::Stream::sh_noise), b(8, core::Stream::sh_noise), c(7, core::Stream::sh_initial);
+  EXPECT_NE(a.bits(3, 4), b.bits(3, 4));
+  EXPECT_NE(a.bits(3, 4), c.bits(3, 4));
+  EXPECT_NE(a.bits(3, 4), a.bits(4, 3));
+  EXPECT_THROW(core::Philox4x32(std::uint64_t(1) << 53, core::Stream::sh_noise), core::Error);
+}
+
+TEST(ShNoise, BlockKernelsEqualTheScalarReferenceBitForBit) {
+  // Every kernel this CPU runs (generic, AVX2, AVX-512) gives, for every counter of a block, exactly the
+  // normals of the one-counter scalar reference: block starts and lengths that are and are not
+  // multiples of the SIMD widths (8, 16), a block crossing 2^32 in the low counter word (handled by
+  // the generic path), a high counter word != 0, and 10^5 counters so that thousands of words take
+  // the rejection path (also through the AVX-512 kernel's deferred list, flushed every 1024 entries).
+  const core::Philox4x32 rng(21, core::Stream::sh_noise);
+  struct Block {
+    std::uint64_t b0;
+    std::size_t count;
+  };
+  const Block blocks[] = {{0, 1},
+                          {3, 7},
+                          {5, 8},
+                          {17, 15},
+                          {1000, 16},
+                          {12345, 17},
+                          {99, 40},
+                          {0, 100000},
+                          {(std::uint64_t(1) << 32) - 5, 12},
+                          {(std::uint64_t(1) << 40) + 3, 33}};
+  int tested = 0;
+  for (const sh::Isa isa : {sh::Isa::generic, sh::Isa::avx2, sh::Isa::avx512}) {
+    if (!sh::isa_available(isa)) {
+      std::printf("kernel %s: not available on this CPU, not tested\n", sh::isa_name(isa).c_str());
+      continue;
+    }
+    ++tested;
+    long tail = 0;
+    for (const Block& blk : blocks) {
+      const std::uint64_t step = 77 + blk.count;
+      std::vector<double> got(4 * blk.count), want(4 * blk.count);
+      sh::ziggurat_normals(rng, step, blk.b0, blk.count, got.data(), isa);
+      for (std::size_t j = 0; j < blk.count; ++j) {
+        const auto z = sh::ziggurat_normals(rng, step, blk.b0 + j);
+        for (int k = 0; k < 4; ++k) want[4 * j + k] = z[k];
+      }
+      for (double v : want) tail += std::fabs(v) > 3.6541528853610088;
+      EXPECT_EQ(std::memcmp(got.data(), want.data(), sizeof(double) * want.size()), 0)
+          << sh::isa_name(isa) << " b0 " << blk.b0 << " count " << blk.count;
+    }
+    EXPECT_GT(tail, 10);  // the tail branch (and so the rejection path) was exercised
+  }
+  std::printf("%d kernels tested; solver uses %s\n", tested, sh::isa_name(sh::best_isa()).c_str());
+}
+
+TEST(ShNoise, Philox4x32NormalsAreStandardNormal) {
+  // The default generator (32 bits per normal), 10^7 draws through the block kernel the solver uses:
+  // moments up to the 6th, histogram, the tails beyond r, 4 and 4.5 on each side (expected 1.3e3,
+  // 317 and 34 counts each), and no correlation between the four normals of a counter or between the
+  // same normal of neighbouring counters (4 / sqrt(pairs)).
+  const core::Philox4x32 rng(13, core::Stream::sh_noise);
+  const std::size_t block = 4096, blocks = 611;  // 2.5e6 counters
+  std::vector<double> z(4 * block);
+  NormalSample sample;
+  double within = 0, across = 0, pairs_within = 0, pairs_across = 0;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    sh::ziggurat_normals(rng, 7, b * block, block, z.data());
+    for (std::size_t j = 0; j < block; ++j)
+      for (int k = 0; k < 4; ++k) {
+        const double v = z[4 * j + k];
+        sample.add(v);
+        if (k < 3) {
+          within += v * z[4 * j + k + 1];
+          pairs_within += 1;
+        }
+        if (j + 1 < block) {
+          across += v * z[4 * (j + 1) + k];
+          pairs_across += 1;
+        }
+      }
+  }
+  EXPECT_GE(sample.size(), 1e7);
+  sample.check(true);
+  EXPECT_NEAR(within / pairs_within, 0.0, 4 / std::sqrt(pairs_within));
+  EXPECT_NEAR(across / pairs_across, 0.0, 4 / std::sqrt(pairs_across));
 }
 
 TEST(ShNoise, ModeResolvedSpectrumAndTimeCorrelation) {

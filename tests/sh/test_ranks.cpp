@@ -1,4 +1,5 @@
-// 1 rank = 2 ranks, bit for bit, for the whole solver (noise, every scheme, de-aliasing).
+// 1 rank = 2 ranks, bit for bit, for the whole solver (noise of both generators, every scheme,
+// de-aliasing).
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -26,16 +27,20 @@ TEST(ShRanks, OneRankEqualsAllRanksBitForBit) {
     sh::Scheme scheme;
     bool dealias;
     sh::Grid grid;
+    sh::NoiseGenerator gen = sh::NoiseGenerator::philox4x32;
   };
   const Case cases[] = {{sh::Scheme::etd1, false, shtest::two_wavelengths()},
                         {sh::Scheme::etd2, false, shtest::two_wavelengths()},
                         {sh::Scheme::semi_implicit, false, shtest::two_wavelengths()},
                         {sh::Scheme::etd1, true, shtest::two_wavelengths()},
                         // uneven blocks: 13 kx columns and 18 rows on 2 ranks
-                        {sh::Scheme::etd1, false, shtest::grid(24, 18, 8.0, 6.0)}};
+                        {sh::Scheme::etd1, false, shtest::grid(24, 18, 8.0, 6.0)},
+                        // the original generator (-sh_noise_generator philox4x64)
+                        {sh::Scheme::etd1, false, shtest::two_wavelengths(), sh::NoiseGenerator::philox4x64}};
   for (const Case& c : cases) {
     auto set = shtest::settings(c.grid, 0.15, 1.2e-2, 0.5, c.scheme, 9);
     set.dealias = c.dealias;
+    set.noise_generator = c.gen;
     const auto all = run(MPI_COMM_WORLD, set, 80);
     bool same = true;
     if (testsupport::rank() == 0) {
@@ -45,7 +50,8 @@ TEST(ShRanks, OneRankEqualsAllRanksBitForBit) {
       for (double v : one) norm += v * v;
       EXPECT_GT(norm, 0.0);
     }
-    EXPECT_TRUE(testsupport::all_ranks(same)) << sh::scheme_name(c.scheme) << (c.dealias ? " dealiased" : "");
+    EXPECT_TRUE(testsupport::all_ranks(same))
+        << sh::scheme_name(c.scheme) << (c.dealias ? " dealiased" : "") << " " << sh::noise_generator_name(c.gen);
   }
   MPI_Comm_free(&self);
 }
