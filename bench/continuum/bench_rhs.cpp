@@ -6,6 +6,9 @@
 // (24 bytes per element, 3 arrays: the same footprint as state + RHS + workspace) gives the
 // bandwidth B; the roofline is B / 80 bytes cell updates per second. Reported: median of repeats.
 //
+// Every kernel variant (the face-by-face reference, the vectorised kernel for SSE2, AVX2, AVX-512) is
+// timed in the same run, repeats interleaved, and compared with the reference bit for bit.
+//
 //   bench_continuum_rhs [-nx 21 -ny 21 -nz 160 -reps 7]        (1 rank; run under mpiexec for more)
 #include <petscsys.h>
 
@@ -13,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <vector>
 
 #include "continuum/boundary.hpp"
@@ -56,6 +60,10 @@ int main(int argc, char** argv) {
     PetscOptionsGetInt(nullptr, nullptr, "-ny", &ny, nullptr);
     PetscOptionsGetInt(nullptr, nullptr, "-nz", &nz, nullptr);
     PetscOptionsGetInt(nullptr, nullptr, "-reps", &reps, nullptr);
+    // -flux NAME / -variant NAME: time only that scheme / kernel variant (profiling).
+    char only_flux[32] = "", only_variant[32] = "";
+    PetscOptionsGetString(nullptr, nullptr, "-flux", only_flux, sizeof only_flux, nullptr);
+    PetscOptionsGetString(nullptr, nullptr, "-variant", only_variant, sizeof only_variant, nullptr);
     const int size = core::comm_size(comm);
 
     // STREAM triad over 3 arrays of 5 N doubles (this rank's share).
@@ -82,8 +90,18 @@ int main(int argc, char** argv) {
                m, size, B * 1e-9, roofline);
     if (a[m / 2] < 0) std::printf("impossible\n");  // keep the triad
 
+    // Each flux scheme with every kernel variant the processor runs, interleaved repeat by repeat (the
+    // load of the shared machine drifts); the fast variants' results are checked bit for bit against
+    // the reference kernel's.
+    const continuum::RhsVariant variants[] = {continuum::RhsVariant::reference, continuum::RhsVariant::portable,
+                                              continuum::RhsVariant::avx2, continuum::RhsVariant::avx512};
     for (auto flux : {continuum::FluxScheme::central, continuum::FluxScheme::rusanov, continuum::FluxScheme::muscl,
                       continuum::FluxScheme::muscl_z}) {
+      const char* name = flux == continuum::FluxScheme::central   ? "central"
+                         : flux == continuum::FluxScheme::rusanov ? "rusanov"
+                         : flux == continuum::FluxScheme::muscl   ? "muscl"
+                                                                  : "muscl_z";
+      if (only_flux[0] && std::strcmp(only_flux, name) != 0) continue;
       continuum::SolverSettings st;
       st.cells = {int(nx), int(ny), int(nz)};
       st.model.spacing = {2.0, 2.0, 0.5};
@@ -92,25 +110,51 @@ int main(int argc, char** argv) {
       st.gravity = 1.0;
       continuum::Solver solver(comm, st);
       layer(solver);
-      Vec F;
+      Vec F, Fref;
       VecDuplicate(solver.state(), &F);
-      std::vector<double> rates;
-      for (int r = 0; r < reps; ++r) {
-        MPI_Barrier(comm);
-        const double t0 = now();
-        for (int it = 0; it < 5; ++it) solver.rhs(0.1 * it, solver.state(), F);
-        double t = now() - t0, tmax;
-        MPI_Allreduce(&t, &tmax, 1, MPI_DOUBLE, MPI_MAX, comm);
-        rates.push_back(5.0 * double(nx) * ny * nz / tmax);
-      }
+      VecDuplicate(solver.state(), &Fref);
+      solver.kernel().set_variant(continuum::RhsVariant::reference);
+      solver.rhs(0.1, solver.state(), Fref);
+      std::vector<std::vector<double>> rates(4);
+      std::vector<long long> differ(4, 0);
+      for (int r = 0; r < reps; ++r)
+        for (int v = 0; v < 4; ++v) {
+          if (!continuum::rhs_variant_supported(variants[v])) continue;
+          if (only_variant[0] && v > 0 && std::strcmp(only_variant, continuum::rhs_variant_name(variants[v])) != 0)
+            continue;
+          solver.kernel().set_variant(variants[v]);
+          MPI_Barrier(comm);
+          const double t0 = now();
+          for (int it = 0; it < 5; ++it) solver.rhs(0.1 * it, solver.state(), F);
+          double t = now() - t0, tmax;
+          MPI_Allreduce(&t, &tmax, 1, MPI_DOUBLE, MPI_MAX, comm);
+          rates[v].push_back(5.0 * double(nx) * ny * nz / tmax);
+          if (r == 0) {  // the last evaluation was at t = 0.4: redo at 0.1 and compare
+            solver.rhs(0.1, solver.state(), F);
+            const double *a = nullptr, *b = nullptr;
+            PetscInt m = 0;
+            VecGetLocalSize(F, &m);
+            VecGetArrayRead(F, &a);
+            VecGetArrayRead(Fref, &b);
+            long long d = 0;
+            for (PetscInt i = 0; i < m; ++i) d += a[i] != b[i];
+            VecRestoreArrayRead(F, &a);
+            VecRestoreArrayRead(Fref, &b);
+            MPI_Allreduce(&d, &differ[v], 1, MPI_LONG_LONG, MPI_SUM, comm);
+          }
+        }
       VecDestroy(&F);
-      const double R = median(rates);
-      const char* name = flux == continuum::FluxScheme::central   ? "central"
-                         : flux == continuum::FluxScheme::rusanov ? "rusanov"
-                         : flux == continuum::FluxScheme::muscl   ? "muscl"
-                                                                  : "muscl_z";
-      core::info(comm, "RHS %-8s %d x %d x %d: %.3g cell updates/s = %.1f%% of roofline (%.0f ns per cell per rank)",
-                 name, int(nx), int(ny), int(nz), R, 100.0 * R / roofline, 1e9 * size / R);
+      VecDestroy(&Fref);
+      const double R0 = median(rates[0]);  // the reference always runs (the baseline)
+      for (int v = 0; v < 4; ++v) {
+        if (rates[v].empty()) continue;
+        const double R = median(rates[v]);
+        core::info(comm,
+                   "RHS %-8s %-9s %d x %d x %d: %.3g cell updates/s = %.2f%% of roofline (%.1f ns per cell per rank), "
+                   "%.2fx reference, %lld values differ from it",
+                   name, continuum::rhs_variant_name(variants[v]), int(nx), int(ny), int(nz), R, 100.0 * R / roofline,
+                   1e9 * size / R, R / R0, differ[v]);
+      }
     }
     return 0;
   });

@@ -7,6 +7,7 @@ add_library(shaker_continuum
   options.cpp
   positivity.cpp
   rhs.cpp
+  rhs_reference.cpp
   simulation.cpp
   solver.cpp
   time_step.cpp)
@@ -17,3 +18,6 @@ target_link_libraries(shaker_continuum
 
 add_executable(shaker-continuum main.cpp)
 target_link_libraries(shaker-continuum PRIVATE shaker_continuum shaker_warnings)
+# The RHS loops vectorise only without errno (sqrt) and with FP-exception flags not modelled (selects
+# evaluate both arms); neither changes a value: the results equal the reference kernel bit for bit.
+set_source_files_properties(rhs.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -2,209 +2,616 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <stdexcept>
 
 #include "continuum/kernels/flux.hpp"
+
+// The loops below must compute every value with exactly the operations of the reference kernel
+// (rhs_reference.cpp), in the same order: the tests compare the two bit for bit. Vectorisation keeps
+// the bits (the same IEEE operations per lane; no reassociation without -ffast-math, no contraction
+// with -ffp-contract=off). Loop bodies are always_inline templates; each is instantiated in three
+// clones that differ only in the target ISA, picked at run time.
 
 namespace continuum {
 
 namespace {
-// Face coefficient: the arithmetic mean, but at most twice the smaller of the two (no division; equal
-// to the mean wherever the two differ by less than a factor 3, so second order for smooth fields).
-inline double bounded_mean(double a, double b) {
+
+#define CONT_INLINE [[gnu::always_inline]] inline
+
+// Face coefficient: the arithmetic mean, but at most twice the smaller of the two (as the reference).
+CONT_INLINE double bounded_mean(double a, double b) {
   return std::min(0.5 * (a + b), 2.0 * std::min(a, b));
 }
+
+// limited_slope() of flux.hpp with the limiter fixed at compile time and the sign test as a select.
+// The MC minimum is over three non-negative values, so its order does not change the result.
+template <Limiter Lim>
+CONT_INLINE double slope(double a, double b) {
+  if constexpr (Lim == Limiter::none) {
+    return 0.5 * (a + b);
+  } else {
+    double r;
+    if constexpr (Lim == Limiter::minmod) {
+      r = std::fabs(a) < std::fabs(b) ? a : b;
+    } else if constexpr (Lim == Limiter::mc) {
+      const double s = a > 0 ? 1.0 : -1.0;
+      r = s * std::min(std::min(2.0 * std::fabs(a), 2.0 * std::fabs(b)), 0.5 * std::fabs(a + b));
+    } else {
+      r = 2.0 * a * b / (a + b);
+    }
+    return a * b <= 0 ? 0.0 : r;
+  }
+}
+
+// MUSCL face values left and right of the face between cells L and R (as the reference's recon).
+template <Limiter Lim>
+CONT_INLINE double left(const double* w, std::ptrdiff_t LL, std::ptrdiff_t L, std::ptrdiff_t R) {
+  return w[L] + 0.5 * slope<Lim>(w[L] - w[LL], w[R] - w[L]);
+}
+template <Limiter Lim>
+CONT_INLINE double right(const double* w, std::ptrdiff_t L, std::ptrdiff_t R, std::ptrdiff_t RR) {
+  return w[R] - 0.5 * slope<Lim>(w[R] - w[L], w[RR] - w[R]);
+}
+
+enum class Inviscid { central, central_dissipation, rusanov, muscl };
+
+// The per-cell work arrays (ghosted layout), read only by the face loops.
+struct Work {
+  const double *n, *ux, *uy, *uz, *T, *p, *E, *mu, *lam, *kap, *gam, *c;
+};
+
+struct FaceArgs {
+  Work w;
+  double* F[ndof];                 // this direction's flux arrays (slab-relative index)
+  std::ptrdiff_t sD = 0;           // stride of the face's direction (ghosted layout)
+  std::ptrdiff_t s1 = 0, s2 = 0;   // strides of the tangential directions, 0 where inactive
+  double idD = 0, q1 = 0, q2 = 0;  // 1/dx_D and 1/(4 dx_E) of the tangential ones
+  double eps4 = 0;                 // lateral fourth-difference coefficient (central_dissipation)
+  const Closures* cl = nullptr;
+  // Inelastic wall plane only: the gas cell is R + in_off; the loss leaves the gas.
+  std::ptrdiff_t in_off = 0;
+  bool plate = false;
+  double e_wall = 0;
+};
+
+// Face fluxes of direction D for the faces whose upper cell has ghosted index R0 + t, t < len,
+// written at slab-relative index f0 + t.
+template <int D, Inviscid I, Limiter Lim, bool Wall>
+CONT_INLINE void face_run(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f0, std::ptrdiff_t len) {
+  constexpr int E1 = (D + 1) % 3, E2 = (D + 2) % 3;
+  const double* __restrict n = a.w.n;
+  const double* __restrict ux = a.w.ux;
+  const double* __restrict uy = a.w.uy;
+  const double* __restrict uz = a.w.uz;
+  const double* __restrict T = a.w.T;
+  const double* __restrict p = a.w.p;
+  const double* __restrict E = a.w.E;
+  const double* __restrict mu_c = a.w.mu;
+  const double* __restrict lam_c = a.w.lam;
+  const double* __restrict kap_c = a.w.kap;
+  const double* __restrict cs = a.w.c;
+  double* __restrict F0 = a.F[0] + f0;
+  double* __restrict F1 = a.F[1] + f0;
+  double* __restrict F2 = a.F[2] + f0;
+  double* __restrict F3 = a.F[3] + f0;
+  double* __restrict F4 = a.F[4] + f0;
+  const std::ptrdiff_t sD = a.sD, s1 = a.s1, s2 = a.s2;
+  const double idD = a.idD, q1 = a.q1, q2 = a.q2, eps4 = a.eps4;
+  const Closures& cl = *a.cl;
+  const std::ptrdiff_t in_off = a.in_off;
+  const bool plate = a.plate;
+  const double e_wall = a.e_wall;
+
+#pragma GCC ivdep
+  for (std::ptrdiff_t t = 0; t < len; ++t) {
+    const std::ptrdiff_t R = R0 + t, L = R - sD;
+    const double uf[3] = {0.5 * (ux[L] + ux[R]), 0.5 * (uy[L] + uy[R]), 0.5 * (uz[L] + uz[R])};
+    const double mu = bounded_mean(mu_c[L], mu_c[R]);
+    const double lam = bounded_mean(lam_c[L], lam_c[R]);
+    const double kap = bounded_mean(kap_c[L], kap_c[R]);
+
+    // Velocity gradient at the face, g[e][a] = d u_a / d x_e (an inactive tangential direction has
+    // stride 0, so its difference is exactly +0, the reference's constant).
+    double g[3][3];
+    const double* U[3] = {ux, uy, uz};
+    for (int c = 0; c < 3; ++c) {
+      const double* ua = U[c];
+      g[D][c] = (ua[R] - ua[L]) * idD;
+      g[E1][c] = q1 * ((ua[L + s1] - ua[L - s1]) + (ua[R + s1] - ua[R - s1]));
+      g[E2][c] = q2 * ((ua[L + s2] - ua[L - s2]) + (ua[R + s2] - ua[R - s2]));
+    }
+    const double div = g[0][0] + g[1][1] + g[2][2];
+    double tau[3];
+    for (int c = 0; c < 3; ++c) tau[c] = mu * (g[D][c] + g[c][D]);
+    tau[D] += (lam - (2.0 / 3.0) * mu) * div;
+
+    double Ff[ndof];
+    if constexpr (I == Inviscid::central || I == Inviscid::central_dissipation) {
+      const double nf = 0.5 * (n[L] + n[R]);
+      const double pf = 0.5 * (p[L] + p[R]);
+      const double Ef = 0.5 * (E[L] + E[R]);
+      const double mflux = nf * uf[D];
+      Ff[0] = mflux;
+      Ff[1] = mflux * uf[0];
+      Ff[2] = mflux * uf[1];
+      Ff[3] = mflux * uf[2];
+      Ff[1 + D] += pf;
+      Ff[4] = (Ef + pf) * uf[D];
+      if constexpr (I == Inviscid::central_dissipation) {
+        const std::ptrdiff_t LL = L - sD, RR = R + sD;
+        const double s = std::max(std::fabs(uf[D]) + cs[L], std::fabs(uf[D]) + cs[R]);
+        const double d = eps4 * s;
+        Ff[0] += d * (n[RR] - 3.0 * n[R] + 3.0 * n[L] - n[LL]);
+        Ff[1] += d * (n[RR] * ux[RR] - 3.0 * n[R] * ux[R] + 3.0 * n[L] * ux[L] - n[LL] * ux[LL]);
+        Ff[2] += d * (n[RR] * uy[RR] - 3.0 * n[R] * uy[R] + 3.0 * n[L] * uy[L] - n[LL] * uy[LL]);
+        Ff[3] += d * (n[RR] * uz[RR] - 3.0 * n[R] * uz[R] + 3.0 * n[L] * uz[L] - n[LL] * uz[LL]);
+        Ff[4] += d * (E[RR] - 3.0 * E[R] + 3.0 * E[L] - E[LL]);
+      }
+    } else if constexpr (I == Inviscid::rusanov) {
+      const FaceState sl{n[L], {ux[L], uy[L], uz[L]}, T[L], p[L], E[L], cs[L]};
+      const FaceState sr{n[R], {ux[R], uy[R], uz[R]}, T[R], p[R], E[R], cs[R]};
+      rusanov_flux(sl, sr, D, Ff);
+    } else {
+      const std::ptrdiff_t LL = L - sD, RR = R + sD;
+      const double nl = left<Lim>(n, LL, L, R), nr = right<Lim>(n, L, R, RR);
+      const double xl = left<Lim>(ux, LL, L, R), xr = right<Lim>(ux, L, R, RR);
+      const double yl = left<Lim>(uy, LL, L, R), yr = right<Lim>(uy, L, R, RR);
+      const double zl = left<Lim>(uz, LL, L, R), zr = right<Lim>(uz, L, R, RR);
+      const double tl = left<Lim>(T, LL, L, R), tr = right<Lim>(T, L, R, RR);
+      // Wave speeds from the cells (local Lax-Friedrichs), pressures from the reconstructed states.
+      const FaceState sl = face_state(nl, xl, yl, zl, tl, cl, cs[L]);
+      const FaceState sr = face_state(nr, xr, yr, zr, tr, cl, cs[R]);
+      rusanov_flux(sl, sr, D, Ff);
+    }
+    // Viscous stress and its work.
+    Ff[1] -= tau[0];
+    Ff[2] -= tau[1];
+    Ff[3] -= tau[2];
+    Ff[4] -= tau[0] * uf[0] + tau[1] * uf[1] + tau[2] * uf[2];
+    if constexpr (Wall) {  // the inelastic wall's loss instead of the heat flux
+      const std::ptrdiff_t in = R + in_off;
+      const double loss = cl.wall_dissipation(n[in], T[in], e_wall);
+      Ff[4] += plate ? -loss : loss;
+    } else {
+      Ff[4] -= kap * (T[R] - T[L]) * idD;
+    }
+    F0[t] = Ff[0];
+    F1[t] = Ff[1];
+    F2[t] = Ff[2];
+    F3[t] = Ff[3];
+    F4[t] = Ff[4];
+  }
+}
+
+// Primitives and coefficients of cells [0, count) of the ghosted block. The conserved values are
+// interleaved (ndof per cell, PETSc's layout), which GCC 12 does not vectorise (groups of 5): each
+// chunk is first transposed by single-stride loops into L1-resident arrays.
+constexpr std::ptrdiff_t chunk = 256;
+
+struct PrimArgs {
+  const double* u;
+  double *n, *ux, *uy, *uz, *T, *p, *E, *mu, *lam, *kap, *gam, *c;
+  double *rho, *mz;  // the raw n and n u_z (the gravity source uses them, not the floored values)
+  const ModelParams* model;
+  const Closures* cl;
+};
+
+template <bool NeedC>
+CONT_INLINE void prim_run(const PrimArgs& a, std::ptrdiff_t count) {
+  const ModelParams& m = *a.model;
+  const Closures& cl = *a.cl;
+  alignas(64) double V[ndof][chunk];
+  for (std::ptrdiff_t c0 = 0; c0 < count; c0 += chunk) {
+    const std::ptrdiff_t len = std::min(chunk, count - c0);
+    const double* __restrict u = a.u + ndof * c0;
+    for (int v = 0; v < ndof; ++v) {
+      double* __restrict dst = V[v];
+      for (std::ptrdiff_t t = 0; t < len; ++t) dst[t] = u[ndof * t + v];
+    }
+    double* __restrict n = a.n + c0;
+    double* __restrict ux = a.ux + c0;
+    double* __restrict uy = a.uy + c0;
+    double* __restrict uz = a.uz + c0;
+    double* __restrict T = a.T + c0;
+    double* __restrict p = a.p + c0;
+    double* __restrict E = a.E + c0;
+    double* __restrict mu = a.mu + c0;
+    double* __restrict lam = a.lam + c0;
+    double* __restrict kap = a.kap + c0;
+    double* __restrict gam = a.gam + c0;
+    double* __restrict cs = NeedC ? a.c + c0 : nullptr;
+    double* __restrict rho = a.rho + c0;
+    double* __restrict mz = a.mz + c0;
+#pragma GCC ivdep
+    for (std::ptrdiff_t t = 0; t < len; ++t) {
+      const double U[ndof] = {V[0][t], V[1][t], V[2][t], V[3][t], V[4][t]};
+      const Primitive w = to_primitive(U, m);
+      Coefficients k = NeedC ? cl.evaluate_with_sound_speed(w.n, w.T) : cl.evaluate(w.n, w.T);
+      cap_diffusivities(k, w.n, m);
+      n[t] = w.n;
+      ux[t] = w.ux;
+      uy[t] = w.uy;
+      uz[t] = w.uz;
+      T[t] = w.T;
+      p[t] = k.p;
+      E[t] = U[4];
+      mu[t] = k.mu;
+      lam[t] = k.lambda;
+      kap[t] = k.kappa;
+      gam[t] = k.gamma;
+      if constexpr (NeedC) cs[t] = std::sqrt(k.c2);
+      rho[t] = U[0];
+      mz[t] = U[3];
+    }
+  }
+}
+
+// -div F + S for a run of owned cells: ghosted indices g0 + t, slab-relative face index f0 + t, owned
+// index o0 + t. Computed per chunk into L1-resident arrays, then interleaved into the output.
+struct SumArgs {
+  const double* F[3][ndof];
+  std::ptrdiff_t sf[3];  // plus-face offset per direction (the ghosted strides)
+  double id[3];
+  const double* rho;  // raw n and n u_z (ghosted layout)
+  const double* mz;
+  const double* gam;
+  double g_eff;
+  double* rhs;
+};
+
+template <bool AX, bool AY, bool Cool>
+CONT_INLINE void sum_run(const SumArgs& a, std::ptrdiff_t g0, std::ptrdiff_t f0, std::ptrdiff_t o0,
+                         std::ptrdiff_t len_all) {
+  const double g_eff = a.g_eff;
+  const std::ptrdiff_t sx = a.sf[0], sy = a.sf[1], sz = a.sf[2];
+  const double idx = a.id[0], idy = a.id[1], idz = a.id[2];
+  alignas(64) double Rb[ndof][chunk];
+  for (std::ptrdiff_t c0 = 0; c0 < len_all; c0 += chunk) {
+    const std::ptrdiff_t len = std::min(chunk, len_all - c0);
+    const std::ptrdiff_t f = f0 + c0, g = g0 + c0;
+    // An inactive direction has no flux arrays (its pointers stay null and unused).
+    auto at = [&](int d, int c) { return a.F[d][c] ? a.F[d][c] + f : nullptr; };
+    const double* __restrict X0 = at(0, 0), * __restrict X1 = at(0, 1), * __restrict X2 = at(0, 2), * __restrict X3 = at(0, 3), * __restrict X4 = at(0, 4);
+    const double* __restrict Y0 = at(1, 0), * __restrict Y1 = at(1, 1), * __restrict Y2 = at(1, 2), * __restrict Y3 = at(1, 3), * __restrict Y4 = at(1, 4);
+    const double* __restrict Z0 = at(2, 0), * __restrict Z1 = at(2, 1), * __restrict Z2 = at(2, 2), * __restrict Z3 = at(2, 3), * __restrict Z4 = at(2, 4);
+    const double* __restrict rho = a.rho + g;
+    const double* __restrict mz = a.mz + g;
+    const double* __restrict gam = a.gam + g;
+    double* __restrict R0 = Rb[0];
+    double* __restrict R1 = Rb[1];
+    double* __restrict R2 = Rb[2];
+    double* __restrict R3 = Rb[3];
+    double* __restrict R4 = Rb[4];
+#pragma GCC ivdep
+    for (std::ptrdiff_t t = 0; t < len; ++t) {
+      double r0 = 0, r1 = 0, r2 = 0, r3 = 0, r4 = 0;
+      if constexpr (AX) {
+        r0 -= (X0[t + sx] - X0[t]) * idx;
+        r1 -= (X1[t + sx] - X1[t]) * idx;
+        r2 -= (X2[t + sx] - X2[t]) * idx;
+        r3 -= (X3[t + sx] - X3[t]) * idx;
+        r4 -= (X4[t + sx] - X4[t]) * idx;
+      }
+      if constexpr (AY) {
+        r0 -= (Y0[t + sy] - Y0[t]) * idy;
+        r1 -= (Y1[t + sy] - Y1[t]) * idy;
+        r2 -= (Y2[t + sy] - Y2[t]) * idy;
+        r3 -= (Y3[t + sy] - Y3[t]) * idy;
+        r4 -= (Y4[t + sy] - Y4[t]) * idy;
+      }
+      r0 -= (Z0[t + sz] - Z0[t]) * idz;
+      r1 -= (Z1[t + sz] - Z1[t]) * idz;
+      r2 -= (Z2[t + sz] - Z2[t]) * idz;
+      r3 -= (Z3[t + sz] - Z3[t]) * idz;
+      r4 -= (Z4[t + sz] - Z4[t]) * idz;
+      r3 -= rho[t] * g_eff;
+      r4 -= mz[t] * g_eff;
+      if constexpr (Cool) r4 -= gam[t];
+      R0[t] = r0;
+      R1[t] = r1;
+      R2[t] = r2;
+      R3[t] = r3;
+      R4[t] = r4;
+    }
+    double* __restrict out = a.rhs + ndof * (o0 + c0);
+    for (int v = 0; v < ndof; ++v) {
+      const double* __restrict src = Rb[v];
+      for (std::ptrdiff_t t = 0; t < len; ++t) out[ndof * t + v] = src[t];
+    }
+  }
+}
+
+using FaceFn = void (*)(const FaceArgs&, std::ptrdiff_t, std::ptrdiff_t, std::ptrdiff_t);
+using PrimFn = void (*)(const PrimArgs&, std::ptrdiff_t);
+using SumFn = void (*)(const SumArgs&, std::ptrdiff_t, std::ptrdiff_t, std::ptrdiff_t, std::ptrdiff_t);
+
+// The three clones of every loop: baseline ISA, AVX2, AVX-512.
+#define CONT_CLONES(SUFFIX, TARGET)                                                                         \
+  template <int D, Inviscid I, Limiter Lim, bool Wall>                                                      \
+  TARGET void faces_##SUFFIX(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f0, std::ptrdiff_t len) { \
+    face_run<D, I, Lim, Wall>(a, R0, f0, len);                                                              \
+  }                                                                                                         \
+  template <bool NeedC>                                                                                     \
+  TARGET void prims_##SUFFIX(const PrimArgs& a, std::ptrdiff_t count) {                                     \
+    prim_run<NeedC>(a, count);                                                                              \
+  }                                                                                                         \
+  template <bool AX, bool AY, bool Cool>                                                                    \
+  TARGET void sums_##SUFFIX(const SumArgs& a, std::ptrdiff_t g0, std::ptrdiff_t f0, std::ptrdiff_t o0,      \
+                            std::ptrdiff_t len) {                                                           \
+    sum_run<AX, AY, Cool>(a, g0, f0, o0, len);                                                              \
+  }
+
+CONT_CLONES(portable, )
+CONT_CLONES(avx2, __attribute__((target("avx2"))))
+CONT_CLONES(avx512, __attribute__((target("avx512f"))))
+
+template <int D, Inviscid I, Limiter Lim, bool Wall>
+FaceFn pick_face(RhsVariant v) {
+  switch (v) {
+    case RhsVariant::avx2:
+      return &faces_avx2<D, I, Lim, Wall>;
+    case RhsVariant::avx512:
+      return &faces_avx512<D, I, Lim, Wall>;
+    default:
+      return &faces_portable<D, I, Lim, Wall>;
+  }
+}
+
+template <int D, bool Wall>
+FaceFn pick_face(RhsVariant v, Inviscid I, Limiter lim) {
+  switch (I) {
+    case Inviscid::central:
+      return pick_face<D, Inviscid::central, Limiter::mc, Wall>(v);
+    case Inviscid::central_dissipation:
+      return pick_face<D, Inviscid::central_dissipation, Limiter::mc, Wall>(v);
+    case Inviscid::rusanov:
+      return pick_face<D, Inviscid::rusanov, Limiter::mc, Wall>(v);
+    case Inviscid::muscl:
+      break;
+  }
+  switch (lim) {
+    case Limiter::minmod:
+      return pick_face<D, Inviscid::muscl, Limiter::minmod, Wall>(v);
+    case Limiter::van_leer:
+      return pick_face<D, Inviscid::muscl, Limiter::van_leer, Wall>(v);
+    case Limiter::none:
+      return pick_face<D, Inviscid::muscl, Limiter::none, Wall>(v);
+    case Limiter::mc:
+      break;
+  }
+  return pick_face<D, Inviscid::muscl, Limiter::mc, Wall>(v);
+}
+
+FaceFn pick_face(RhsVariant v, int D, bool wall, Inviscid I, Limiter lim) {
+  if (D == 0) return pick_face<0, false>(v, I, lim);
+  if (D == 1) return pick_face<1, false>(v, I, lim);
+  return wall ? pick_face<2, true>(v, I, lim) : pick_face<2, false>(v, I, lim);
+}
+
+PrimFn pick_prim(RhsVariant v, bool need_c) {
+  switch (v) {
+    case RhsVariant::avx2:
+      return need_c ? &prims_avx2<true> : &prims_avx2<false>;
+    case RhsVariant::avx512:
+      return need_c ? &prims_avx512<true> : &prims_avx512<false>;
+    default:
+      return need_c ? &prims_portable<true> : &prims_portable<false>;
+  }
+}
+
+template <bool AX, bool AY, bool Cool>
+SumFn pick_sum(RhsVariant v) {
+  switch (v) {
+    case RhsVariant::avx2:
+      return &sums_avx2<AX, AY, Cool>;
+    case RhsVariant::avx512:
+      return &sums_avx512<AX, AY, Cool>;
+    default:
+      return &sums_portable<AX, AY, Cool>;
+  }
+}
+
+SumFn pick_sum(RhsVariant v, bool ax, bool ay, bool cool) {
+  if (ax && ay) return cool ? pick_sum<true, true, true>(v) : pick_sum<true, true, false>(v);
+  if (ax) return cool ? pick_sum<true, false, true>(v) : pick_sum<true, false, false>(v);
+  if (ay) return cool ? pick_sum<false, true, true>(v) : pick_sum<false, true, false>(v);
+  return cool ? pick_sum<false, false, true>(v) : pick_sum<false, false, false>(v);
+}
+
 }  // namespace
 
-RhsKernel::RhsKernel(const ModelParams& model) : m_model(model), m_closures(model.closures) {}
+const char* rhs_variant_name(RhsVariant v) {
+  switch (v) {
+    case RhsVariant::reference:
+      return "reference";
+    case RhsVariant::portable:
+      return "portable";
+    case RhsVariant::avx2:
+      return "avx2";
+    case RhsVariant::avx512:
+      return "avx512";
+    case RhsVariant::best:
+      return "best";
+  }
+  return "?";
+}
+
+bool rhs_variant_supported(RhsVariant v) {
+  switch (v) {
+    case RhsVariant::avx2:
+      return __builtin_cpu_supports("avx2");
+    case RhsVariant::avx512:
+      return __builtin_cpu_supports("avx512f");
+    default:
+      return true;
+  }
+}
+
+RhsKernel::RhsKernel(const ModelParams& model, RhsVariant variant)
+    : m_model(model), m_closures(model.closures), m_reference(model) {
+  set_variant(variant);
+}
+
+void RhsKernel::set_variant(RhsVariant v) {
+  if (v == RhsVariant::best)
+    v = rhs_variant_supported(RhsVariant::avx512) ? RhsVariant::avx512
+        : rhs_variant_supported(RhsVariant::avx2) ? RhsVariant::avx2
+                                                  : RhsVariant::portable;
+  if (!rhs_variant_supported(v))
+    throw std::invalid_argument(std::string("RHS kernel variant not supported by this processor: ") +
+                                rhs_variant_name(v));
+  m_variant = v;
+}
 
 void RhsKernel::primitives(const Box& box, const double* u) {
   const std::size_t n = box.ghost_cells();
-  for (auto* v : {&m_n, &m_ux, &m_uy, &m_uz, &m_T, &m_p, &m_E, &m_mu, &m_lam, &m_kap, &m_gam}) v->resize(n);
+  for (auto* v : {&m_n, &m_ux, &m_uy, &m_uz, &m_T, &m_p, &m_E, &m_mu, &m_lam, &m_kap, &m_gam, &m_rho, &m_mz})
+    v->resize(n);
   const bool need_c = m_model.flux != FluxScheme::central;
   if (need_c) m_c.resize(n);
-  for (std::size_t c = 0; c < n; ++c) {
-    const double* U = u + ndof * c;
-    const Primitive w = to_primitive(U, m_model);
-    Coefficients k = need_c ? m_closures.evaluate_with_sound_speed(w.n, w.T) : m_closures.evaluate(w.n, w.T);
-    cap_diffusivities(k, w.n, m_model);
-    m_n[c] = w.n;
-    m_ux[c] = w.ux;
-    m_uy[c] = w.uy;
-    m_uz[c] = w.uz;
-    m_T[c] = w.T;
-    m_p[c] = k.p;
-    m_E[c] = U[4];
-    m_mu[c] = k.mu;
-    m_lam[c] = k.lambda;
-    m_kap[c] = k.kappa;
-    m_gam[c] = k.gamma;
-    if (need_c) m_c[c] = std::sqrt(k.c2);
-  }
+  const PrimArgs a{u,
+                   m_n.data(),
+                   m_ux.data(),
+                   m_uy.data(),
+                   m_uz.data(),
+                   m_T.data(),
+                   m_p.data(),
+                   m_E.data(),
+                   m_mu.data(),
+                   m_lam.data(),
+                   m_kap.data(),
+                   m_gam.data(),
+                   need_c ? m_c.data() : nullptr,
+                   m_rho.data(),
+                   m_mz.data(),
+                   &m_model,
+                   &m_closures};
+  pick_prim(m_variant, need_c)(a, std::ptrdiff_t(n));
 }
 
-template <int D>
-void RhsKernel::face_fluxes(const Box& b) {
-  constexpr int E1 = (D + 1) % 3, E2 = (D + 2) % 3;
-  const std::ptrdiff_t sD = b.stride(D), s1 = b.stride(E1), s2 = b.stride(E2);
-  const bool a1 = b.active(E1), a2 = b.active(E2);
-  const double idD = 1.0 / m_model.spacing[D];
-  const double q1 = 0.25 / m_model.spacing[E1];  // average of two central differences
-  const double q2 = 0.25 / m_model.spacing[E2];
-  const double* U[3] = {m_ux.data(), m_uy.data(), m_uz.data()};
-  const bool walls = D == 2 && m_model.walls;
-  const int nzg = b.global[2];
-  const FluxScheme scheme =
-      m_model.flux == FluxScheme::muscl_z ? (D == 2 ? FluxScheme::muscl : FluxScheme::central) : m_model.flux;
-  const double eps4 = m_model.flux == FluxScheme::muscl_z && D != 2 ? m_model.lateral_dissipation : 0.0;
+void RhsKernel::fluxes(const Box& b, double g_eff, double* rhs) {
+  const bool act[3] = {b.active(0), b.active(1), b.active(2)};
+  const std::ptrdiff_t st[3] = {b.stride(0), b.stride(1), b.stride(2)};
+  const std::ptrdiff_t plane = st[2];  // ghosted cells per z plane
+  const int s0 = b.start[0], s1 = b.start[1], n0 = b.size[0], n1 = b.size[1];
+  const int kbeg = b.start[2], kend = b.start[2] + b.size[2], nzg = b.global[2];
+  auto gidx = [&](int i, int j, int k) { return std::ptrdiff_t(b.ghost_index(i, j, k)); };
 
-  std::array<int, 3> fs = b.size;
-  fs[D] += 1;
-  auto& F = m_flux[D];
-  F.resize(std::size_t(ndof) * fs[0] * fs[1] * fs[2]);
-  std::size_t f = 0;
-  for (int k = 0; k < fs[2]; ++k)
-    for (int j = 0; j < fs[1]; ++j)
-      for (int i = 0; i < fs[0]; ++i, f += ndof) {
-        // Face between cell L (below along D) and cell R = the owned cell with offset (i, j, k).
-        const int gi = b.start[0] + i, gj = b.start[1] + j, gk = b.start[2] + k;
-        const std::ptrdiff_t R = static_cast<std::ptrdiff_t>(b.ghost_index(gi, gj, gk));
-        const std::ptrdiff_t L = R - sD;
-        const int wall = walls ? (gk == 0 ? -1 : (gk == nzg ? 1 : 0)) : 0;  // -1 plate, +1 ceiling
+  // Slab height: about 1000 owned cells per slab (a 21 x 21 plane: 2 planes; the column: all of it),
+  // so the loops are long and the slab's fluxes stay in cache until they are differenced.
+  const int P = std::clamp(1024 / std::max(1, n0 * n1), 1, b.size[2]);
+  for (int d = 0; d < 3; ++d)
+    for (int c = 0; c < ndof; ++c)
+      if (act[d]) m_flux[d][c].resize(std::size_t(plane) * (P + (d == 2 ? 1 : 0)));
 
-        // Face averages.
-        const double uf[3] = {0.5 * (m_ux[L] + m_ux[R]), 0.5 * (m_uy[L] + m_uy[R]), 0.5 * (m_uz[L] + m_uz[R])};
-        // Where a dense cell meets a near-vacuum one, the arithmetic mean would let the dense cell's
-        // viscosity act on the vacuum cell's tiny mass (diffusivity mu_L/(2 n_R), far beyond the cap and
-        // the step limit); bounded at twice the smaller coefficient, each cell sees at most twice its own
-        // (capped) diffusivity.
-        const double mu = bounded_mean(m_mu[L], m_mu[R]);
-        const double lam = bounded_mean(m_lam[L], m_lam[R]);
-        const double kap = bounded_mean(m_kap[L], m_kap[R]);
+  const Work w{m_n.data(), m_ux.data(), m_uy.data(),  m_uz.data(),  m_T.data(),   m_p.data(),
+               m_E.data(), m_mu.data(), m_lam.data(), m_kap.data(), m_gam.data(), m_c.empty() ? nullptr : m_c.data()};
+  const bool muscl_z = m_model.flux == FluxScheme::muscl_z;
+  FaceArgs fa[3];
+  FaceFn face[3] = {nullptr, nullptr, nullptr}, wall_face = nullptr;
+  for (int D = 0; D < 3; ++D) {
+    if (!act[D]) continue;
+    const int e1 = (D + 1) % 3, e2 = (D + 2) % 3;
+    FaceArgs& a = fa[D];
+    a.w = w;
+    for (int c = 0; c < ndof; ++c) a.F[c] = m_flux[D][c].data();
+    a.sD = st[D];
+    a.s1 = act[e1] ? st[e1] : 0;
+    a.s2 = act[e2] ? st[e2] : 0;
+    a.idD = 1.0 / m_model.spacing[D];
+    a.q1 = 0.25 / m_model.spacing[e1];
+    a.q2 = 0.25 / m_model.spacing[e2];
+    a.eps4 = muscl_z && D != 2 ? m_model.lateral_dissipation : 0.0;
+    a.cl = &m_closures;
+    const FluxScheme scheme = muscl_z ? (D == 2 ? FluxScheme::muscl : FluxScheme::central) : m_model.flux;
+    const Inviscid inv = scheme == FluxScheme::central
+                             ? (a.eps4 > 0 ? Inviscid::central_dissipation : Inviscid::central)
+                             : (scheme == FluxScheme::rusanov ? Inviscid::rusanov : Inviscid::muscl);
+    face[D] = pick_face(m_variant, D, false, inv, m_model.limiter);
+    if (D == 2) wall_face = pick_face(m_variant, 2, true, inv, m_model.limiter);
+  }
+  // The inelastic walls' planes use their own instance: the wall loss replaces the heat flux.
+  const bool bottom_loss = m_model.walls && m_model.bottom.thermal == ThermalBC::inelastic;
+  const bool top_loss = m_model.walls && m_model.top.thermal == ThermalBC::inelastic;
 
-        // Velocity gradient at the face, g[e][a] = d u_a / d x_e.
-        double g[3][3];
-        for (int a = 0; a < 3; ++a) {
-          const double* ua = U[a];
-          g[D][a] = (ua[R] - ua[L]) * idD;
-          g[E1][a] = a1 ? q1 * ((ua[L + s1] - ua[L - s1]) + (ua[R + s1] - ua[R - s1])) : 0.0;
-          g[E2][a] = a2 ? q2 * ((ua[L + s2] - ua[L - s2]) + (ua[R + s2] - ua[R - s2])) : 0.0;
+  SumArgs sa{};
+  for (int d = 0; d < 3; ++d) {
+    for (int c = 0; c < ndof; ++c) sa.F[d][c] = act[d] ? m_flux[d][c].data() : nullptr;
+    sa.sf[d] = st[d];
+    sa.id[d] = 1.0 / m_model.spacing[d];
+  }
+  sa.rho = m_rho.data();
+  sa.mz = m_mz.data();
+  sa.gam = m_gam.data();
+  sa.g_eff = g_eff;
+  sa.rhs = rhs;
+  const SumFn sum = pick_sum(m_variant, act[0], act[1], m_model.cooling);
+  const bool one_run = n0 * n1 == 1 && plane == 1;  // the column: a slab is one contiguous run
+
+  for (int k0 = kbeg; k0 < kend; k0 += P) {
+    const int k1 = std::min(k0 + P, kend);
+    const std::ptrdiff_t base = gidx(b.ghost_start[0], b.ghost_start[1], k0);
+    // z faces of planes kf0..k1 (the face below plane k has upper cell in plane k); the slab's bottom
+    // faces are the previous slab's top faces, moved to the front of the buffer.
+    int kf0 = k0;
+    if (k0 > kbeg) {
+      const std::size_t top = std::size_t(plane) * std::size_t(P);  // every slab but the last has P planes
+      for (int c = 0; c < ndof; ++c)
+        std::memcpy(m_flux[2][c].data(), m_flux[2][c].data() + top, sizeof(double) * std::size_t(plane));
+      kf0 = k0 + 1;
+    }
+    auto zfaces = [&](int ka, int kb, FaceFn fn) {  // face planes ka..kb inclusive
+      if (ka > kb) return;
+      const std::ptrdiff_t R0 = gidx(s0, s1, ka), R1 = gidx(s0 + n0 - 1, s1 + n1 - 1, kb) + 1;
+      fn(fa[2], R0, R0 - base, R1 - R0);
+    };
+    int ka = kf0, kb = k1;
+    if (ka == 0 && bottom_loss) {
+      fa[2].in_off = 0;  // the gas cell above the plate is the face's upper cell
+      fa[2].plate = true;
+      fa[2].e_wall = m_model.bottom.restitution;
+      zfaces(0, 0, wall_face);
+      ka = 1;
+    }
+    const bool top_here = kb == nzg && top_loss;
+    if (top_here) --kb;
+    zfaces(ka, kb, face[2]);
+    if (top_here) {
+      fa[2].in_off = -st[2];  // the gas cell below the ceiling
+      fa[2].plate = false;
+      fa[2].e_wall = m_model.top.restitution;
+      zfaces(nzg, nzg, wall_face);
+    }
+    if (act[0]) {
+      const std::ptrdiff_t R0 = gidx(s0, s1, k0), R1 = gidx(s0 + n0, s1 + n1 - 1, k1 - 1) + 1;
+      face[0](fa[0], R0, R0 - base, R1 - R0);
+    }
+    if (act[1]) {
+      const std::ptrdiff_t R0 = gidx(s0, s1, k0), R1 = gidx(s0 + n0 - 1, s1 + n1, k1 - 1) + 1;
+      face[1](fa[1], R0, R0 - base, R1 - R0);
+    }
+    // Differences of the slab's fluxes, one run of contiguous owned cells at a time.
+    if (one_run) {
+      const std::ptrdiff_t g = gidx(s0, s1, k0);
+      sum(sa, g, g - base, std::ptrdiff_t(b.owned_index(s0, s1, k0)), k1 - k0);
+    } else {
+      for (int k = k0; k < k1; ++k)
+        for (int j = s1; j < s1 + n1; ++j) {
+          const std::ptrdiff_t g = gidx(s0, j, k);
+          sum(sa, g, g - base, std::ptrdiff_t(b.owned_index(s0, j, k)), n0);
         }
-        const double div = g[0][0] + g[1][1] + g[2][2];
-        double tau[3];
-        for (int a = 0; a < 3; ++a) tau[a] = mu * (g[D][a] + g[a][D]);
-        tau[D] += (lam - (2.0 / 3.0) * mu) * div;
-
-        double* Ff = F.data() + f;
-        // Inviscid part.
-        if (scheme == FluxScheme::central) {
-          const double nf = 0.5 * (m_n[L] + m_n[R]);
-          const double pf = 0.5 * (m_p[L] + m_p[R]);
-          const double Ef = 0.5 * (m_E[L] + m_E[R]);
-          const double mflux = nf * uf[D];
-          Ff[0] = mflux;
-          Ff[1] = mflux * uf[0];
-          Ff[2] = mflux * uf[1];
-          Ff[3] = mflux * uf[2];
-          Ff[1 + D] += pf;
-          Ff[4] = (Ef + pf) * uf[D];
-          if (eps4 > 0) {
-            // Fourth-difference dissipation (muscl_z's lateral faces): damps the odd-even modes the
-            // central flux leaves alone, ~(k dx)^4 weaker at the pattern's wavelength.
-            const std::ptrdiff_t LL = L - sD, RR = R + sD;
-            const double a = eps4 * std::max(std::fabs(uf[D]) + m_c[L], std::fabs(uf[D]) + m_c[R]);
-            auto d3 = [&](const std::vector<double>& w) { return w[RR] - 3.0 * w[R] + 3.0 * w[L] - w[LL]; };
-            auto d3m = [&](const std::vector<double>& w) {
-              return m_n[RR] * w[RR] - 3.0 * m_n[R] * w[R] + 3.0 * m_n[L] * w[L] - m_n[LL] * w[LL];
-            };
-            Ff[0] += a * d3(m_n);
-            Ff[1] += a * d3m(m_ux);
-            Ff[2] += a * d3m(m_uy);
-            Ff[3] += a * d3m(m_uz);
-            Ff[4] += a * d3(m_E);
-          }
-        } else {
-          FaceState sl, sr;
-          if (scheme == FluxScheme::rusanov) {
-            sl = {m_n[L], {m_ux[L], m_uy[L], m_uz[L]}, m_T[L], m_p[L], m_E[L], m_c[L]};
-            sr = {m_n[R], {m_ux[R], m_uy[R], m_uz[R]}, m_T[R], m_p[R], m_E[R], m_c[R]};
-          } else {
-            const std::ptrdiff_t LL = L - sD, RR = R + sD;
-            const Limiter lim = m_model.limiter;
-            auto recon = [&](const std::vector<double>& w, double& left, double& right) {
-              const double dl = w[L] - w[LL], dc = w[R] - w[L], dr = w[RR] - w[R];
-              left = w[L] + 0.5 * limited_slope(dl, dc, lim);
-              right = w[R] - 0.5 * limited_slope(dc, dr, lim);
-            };
-            double nl, nr, xl, xr, yl, yr, zl, zr, tl, tr;
-            recon(m_n, nl, nr);
-            recon(m_ux, xl, xr);
-            recon(m_uy, yl, yr);
-            recon(m_uz, zl, zr);
-            recon(m_T, tl, tr);
-            // Wave speeds from the cells (local Lax-Friedrichs), pressures from the reconstructed states.
-            sl = face_state(nl, xl, yl, zl, tl, m_closures, m_c[L]);
-            sr = face_state(nr, xr, yr, zr, tr, m_closures, m_c[R]);
-          }
-          rusanov_flux(sl, sr, D, Ff);
-        }
-        // Viscous stress and its work.
-        Ff[1] -= tau[0];
-        Ff[2] -= tau[1];
-        Ff[3] -= tau[2];
-        Ff[4] -= tau[0] * uf[0] + tau[1] * uf[1] + tau[2] * uf[2];
-        // Heat flux q_D = -kappa dT/dx_D, or the inelastic wall's loss (out of the gas, into the wall).
-        const WallBC* bc = wall < 0 ? &m_model.bottom : (wall > 0 ? &m_model.top : nullptr);
-        if (bc && bc->thermal == ThermalBC::inelastic) {
-          const std::ptrdiff_t in = wall < 0 ? R : L;
-          const double loss = m_closures.wall_dissipation(m_n[in], m_T[in], bc->restitution);
-          Ff[4] += wall < 0 ? -loss : loss;
-        } else {
-          Ff[4] -= kap * (m_T[R] - m_T[L]) * idD;
-        }
-      }
+    }
+  }
 }
 
 void RhsKernel::evaluate(const Box& b, const double* u, double g_eff, double* rhs) {
-  primitives(b, u);
-  if (b.active(0)) face_fluxes<0>(b);
-  if (b.active(1)) face_fluxes<1>(b);
-  if (b.active(2)) face_fluxes<2>(b);
-  const double id[3] = {1.0 / m_model.spacing[0], 1.0 / m_model.spacing[1], 1.0 / m_model.spacing[2]};
-  const bool act[3] = {b.active(0), b.active(1), b.active(2)};
-  // Face-array strides (in faces) for each direction's array.
-  std::ptrdiff_t fst[3][3];
-  for (int d = 0; d < 3; ++d) {
-    std::array<int, 3> fs = b.size;
-    fs[d] += 1;
-    fst[d][0] = 1;
-    fst[d][1] = fs[0];
-    fst[d][2] = std::ptrdiff_t(fs[0]) * fs[1];
+  if (m_variant == RhsVariant::reference) {
+    m_reference.evaluate(b, u, g_eff, rhs);
+    return;
   }
-  const bool cooling = m_model.cooling;
-  std::size_t o = 0;
-  for (int k = 0; k < b.size[2]; ++k)
-    for (int j = 0; j < b.size[1]; ++j)
-      for (int i = 0; i < b.size[0]; ++i, ++o) {
-        double r[ndof] = {0, 0, 0, 0, 0};
-        for (int d = 0; d < 3; ++d) {
-          if (!act[d]) continue;
-          const std::ptrdiff_t f0 = i * fst[d][0] + j * fst[d][1] + k * fst[d][2];
-          const double* Fm = m_flux[d].data() + ndof * f0;
-          const double* Fp = m_flux[d].data() + ndof * (f0 + fst[d][d]);
-          for (int c = 0; c < ndof; ++c) r[c] -= (Fp[c] - Fm[c]) * id[d];
-        }
-        const std::size_t gc = b.ghost_index(b.start[0] + i, b.start[1] + j, b.start[2] + k);
-        const double* U = u + ndof * gc;
-        r[3] -= U[0] * g_eff;
-        r[4] -= U[3] * g_eff;
-        if (cooling) r[4] -= m_gam[gc];
-        double* out = rhs + ndof * o;
-        for (int c = 0; c < ndof; ++c) out[c] = r[c];
-      }
+  primitives(b, u);
+  fluxes(b, g_eff, rhs);
 }
-
-template void RhsKernel::face_fluxes<0>(const Box&);
-template void RhsKernel::face_fluxes<1>(const Box&);
-template void RhsKernel::face_fluxes<2>(const Box&);
 
 }  // namespace continuum

@@ -16,17 +16,35 @@
 //
 // The per-cell arithmetic is the same whatever the decomposition, so a run gives bit-identical fields
 // on any number of ranks.
+//
+// Implementation (docs/continuum.md, "RHS kernel"): the per-cell closures are evaluated once per cell
+// and stage into structure-of-arrays work arrays; the face fluxes of each direction are computed by
+// branch-free loops over contiguous runs of the ghosted layout (one template instance per scheme, the
+// scheme's branches outside the loop), slab by slab in z (x and y fluxes per slab, z fluxes in a
+// rolling two-plane buffer), and the flux differences are taken while the slab's fluxes are in cache.
+// Every value is computed with the same operations in the same order as the face-by-face reference
+// (rhs_reference.hpp), so the result is the same to the bit; the loops vectorise, and on processors
+// with AVX2 / AVX-512 the same loops run in clones compiled for them (IEEE operations give the same
+// bits at any vector width; -ffp-contract=off forbids fused multiply-adds).
 #include <vector>
 
 #include "continuum/kernels/closures.hpp"
 #include "continuum/kernels/grid_box.hpp"
 #include "continuum/kernels/model.hpp"
+#include "continuum/rhs_reference.hpp"
 
 namespace continuum {
 
+// Which implementation evaluate() runs: the face-by-face reference, or the vectorised kernel compiled
+// for the baseline ISA (SSE2), AVX2 or AVX-512. All give the same bits; `best` picks the widest the
+// processor supports.
+enum class RhsVariant { reference, portable, avx2, avx512, best };
+const char* rhs_variant_name(RhsVariant v);
+bool rhs_variant_supported(RhsVariant v);
+
 class RhsKernel {
  public:
-  explicit RhsKernel(const ModelParams& model);
+  explicit RhsKernel(const ModelParams& model, RhsVariant variant = RhsVariant::best);
 
   // u_ghosted: the ghosted block (wall ghosts filled, see boundary.hpp); rhs_owned: the owned block
   // (ndof per cell). g_eff: effective gravity along -z [g] at the stage time.
@@ -34,20 +52,26 @@ class RhsKernel {
 
   const ModelParams& model() const { return m_model; }
   const Closures& closures() const { return m_closures; }
+  RhsVariant variant() const { return m_variant; }
+  void set_variant(RhsVariant v);  // `best` resolves to the widest supported; unsupported is an error
 
   // Ghost width the scheme needs (1 for central/Rusanov, 2 for MUSCL).
   static int stencil_width(FluxScheme f) { return f == FluxScheme::muscl || f == FluxScheme::muscl_z ? 2 : 1; }
 
  private:
   void primitives(const Box& box, const double* u);
-  template <int D>
-  void face_fluxes(const Box& box);
+  void fluxes(const Box& box, double g_eff, double* rhs);
 
   ModelParams m_model;
   Closures m_closures;
+  RhsVariant m_variant = RhsVariant::portable;
+  ReferenceRhsKernel m_reference;
   // Workspace over the ghosted block (structure of arrays): primitives and capped coefficients.
   std::vector<double> m_n, m_ux, m_uy, m_uz, m_T, m_p, m_E, m_mu, m_lam, m_kap, m_gam, m_c;
-  std::vector<double> m_flux[3];  // face fluxes per direction, ndof per face, owned faces only
+  std::vector<double> m_rho, m_mz;  // raw n and n u_z (the gravity source)
+  // Face fluxes of one slab, ndof arrays per direction, indexed by the ghosted index of the face's
+  // upper cell minus the slab's first ghosted index; z holds one plane more (the slab's top faces).
+  std::vector<double> m_flux[3][ndof];
 };
 
 }  // namespace continuum

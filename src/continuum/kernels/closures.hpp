@@ -59,6 +59,7 @@ class Closures {
   explicit Closures(const ClosureParams& p) : m_p(p) {
     const double nf = p.nu_f;
     m_g0_f = (1.0 - 0.5 * nf) / ((1.0 - nf) * (1.0 - nf) * (1.0 - nf));
+    m_torquato = m_g0_f * (p.nu_c - p.nu_f);
     const double e = p.restitution;
     m_zfac = 2.0 * (1.0 + e);
     m_cool = 12.0 / sqrt_pi * (1.0 - e * e);
@@ -66,6 +67,8 @@ class Closures {
     const double d = p.nu_c - p.nu_max;
     m_dg0_max =
         p.nu_max < p.nu_f ? (2.5 - p.nu_max) / std::pow(1.0 - p.nu_max, 4) : m_g0_f * (p.nu_c - p.nu_f) / (d * d);
+    m_G_transport = G(p.nu_transport);
+    m_iG_transport = 1.0 / m_G_transport;
   }
   const ClosureParams& params() const { return m_p; }
 
@@ -73,19 +76,25 @@ class Closures {
   static double number_density(double nu) { return (6.0 / pi) * nu; }
 
   // Torquato's radial distribution at contact; beyond nu_max continued along its tangent at nu_max.
+  // Branch-free (selects, one division), so that the RHS loops vectorise: the selected branch is
+  // computed with exactly the operations of the piecewise form, so the value is the same to the bit.
+  // Lanes of the unselected branches may divide by zero; their results are discarded.
   double g0(double nu) const {
-    if (nu > m_p.nu_max) return m_g0_max + m_dg0_max * (nu - m_p.nu_max);
-    return g0_torquato(nu);
+    const bool cs = nu < m_p.nu_f;  // Carnahan-Starling: (1 - nu/2) / (1 - nu)^3
+    const double a = 1.0 - nu;
+    const double num = cs ? 1.0 - 0.5 * nu : m_torquato;  // Torquato: g0_f (nu_c - nu_f) / (nu_c - nu)
+    const double den = cs ? a * a * a : m_p.nu_c - nu;
+    const double g = num / den;
+    return nu > m_p.nu_max ? m_g0_max + m_dg0_max * (nu - m_p.nu_max) : g;
   }
-  // d g0 / d nu (the tangent's slope beyond nu_max).
+  // d g0 / d nu (the tangent's slope beyond nu_max); branch-free like g0.
   double dg0(double nu) const {
-    if (nu > m_p.nu_max) return m_dg0_max;
-    if (nu < m_p.nu_f) {
-      const double a = 1.0 - nu;
-      return (2.5 - nu) / (a * a * a * a);
-    }
-    const double d = m_p.nu_c - nu;
-    return m_g0_f * (m_p.nu_c - m_p.nu_f) / (d * d);
+    const bool cs = nu < m_p.nu_f;
+    const double a = 1.0 - nu, d = m_p.nu_c - nu;
+    const double num = cs ? 2.5 - nu : m_torquato;
+    const double den = cs ? a * a * a * a : d * d;
+    const double g = num / den;
+    return nu > m_p.nu_max ? m_dg0_max : g;
   }
   double G(double nu) const { return nu * g0(nu); }
   // G of the transport coefficients: at min(nu, nu_transport) (the dense-transport sensitivity study;
@@ -142,7 +151,7 @@ class Closures {
     const double nst = n * st;
     const double ig = 1.0 / g;
     const bool clip = nu > m_p.nu_transport;  // dense-transport study (off by default)
-    const double gt = clip ? G(m_p.nu_transport) : g, igt = clip ? 1.0 / gt : ig;
+    const double gt = clip ? m_G_transport : g, igt = clip ? m_iG_transport : ig;
     const double z = 1.0 + m_zfac * g;
     Coefficients c;
     c.p = n * T * z;
@@ -165,7 +174,7 @@ class Closures {
     const double nst = n * st;
     const double ig = 1.0 / g;
     const bool clip = nu > m_p.nu_transport;  // dense-transport study (off by default)
-    const double gt = clip ? G(m_p.nu_transport) : g, igt = clip ? 1.0 / gt : ig;
+    const double gt = clip ? m_G_transport : g, igt = clip ? m_iG_transport : ig;
     Coefficients c;
     c.p = n * T * (1.0 + m_zfac * g);
     c.mu_kinetic = (5.0 * sqrt_pi / 96.0) * nst * igt;
@@ -188,11 +197,13 @@ class Closures {
   }
 
   ClosureParams m_p;
-  double m_g0_f = 0;    // g0 at nu_f (Carnahan-Starling), the Torquato prefactor
-  double m_g0_max = 0;  // g0 and its slope at nu_max (the tangent continuation)
+  double m_g0_f = 0;      // g0 at nu_f (Carnahan-Starling), the Torquato prefactor
+  double m_torquato = 0;  // g0_f (nu_c - nu_f): Torquato's numerator
+  double m_g0_max = 0;    // g0 and its slope at nu_max (the tangent continuation)
   double m_dg0_max = 0;
-  double m_zfac = 0;  // 2 (1 + e)
-  double m_cool = 0;  // (12/sqrt(pi)) (1 - e^2)
+  double m_G_transport = 0, m_iG_transport = 0;  // G(nu_transport) and its inverse
+  double m_zfac = 0;                             // 2 (1 + e)
+  double m_cool = 0;                             // (12/sqrt(pi)) (1 - e^2)
 };
 
 }  // namespace continuum

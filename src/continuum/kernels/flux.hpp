@@ -5,6 +5,7 @@
 // The inviscid flux of direction d for the conserved U = (n, n u, E):
 //   F_d(U) = (n u_d,  n u_d u + p e_d,  (E + p) u_d)
 // Rusanov: F = (F_d(U_L) + F_d(U_R))/2 - a (U_R - U_L)/2, a = max(|u_d| + c) over the two states.
+// always_inline: the RHS's vectorised face loops need them inlined (a call stops vectorisation).
 #include <algorithm>
 #include <cmath>
 
@@ -38,7 +39,8 @@ struct FaceState {
 
 // A reconstructed face state with the sound speed c of its cell (the wave-speed estimate of the
 // Rusanov flux; the pressure is that of the reconstructed n, T).
-inline FaceState face_state(double n, double ux, double uy, double uz, double T, const Closures& cl, double c) {
+[[gnu::always_inline]] inline FaceState face_state(double n, double ux, double uy, double uz, double T,
+                                                   const Closures& cl, double c) {
   FaceState s;
   s.n = n;
   s.u[0] = ux;
@@ -52,7 +54,7 @@ inline FaceState face_state(double n, double ux, double uy, double uz, double T,
 }
 
 // F_d(U) of one state, added with weight w into F[0..4].
-inline void add_euler_flux(const FaceState& s, int d, double w, double* F) {
+[[gnu::always_inline]] inline void add_euler_flux(const FaceState& s, int d, double w, double* F) {
   const double mflux = s.n * s.u[d];
   F[0] += w * mflux;
   F[1] += w * (mflux * s.u[0] + (d == 0 ? s.p : 0.0));
@@ -62,7 +64,7 @@ inline void add_euler_flux(const FaceState& s, int d, double w, double* F) {
 }
 
 // Rusanov flux between the left and right states of a face of direction d, written into F[0..4].
-inline void rusanov_flux(const FaceState& L, const FaceState& R, int d, double* F) {
+[[gnu::always_inline]] inline void rusanov_flux(const FaceState& L, const FaceState& R, int d, double* F) {
   for (int c = 0; c < ndof; ++c) F[c] = 0.0;
   add_euler_flux(L, d, 0.5, F);
   add_euler_flux(R, d, 0.5, F);

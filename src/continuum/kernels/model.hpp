@@ -87,11 +87,12 @@ inline void to_conserved(const Primitive& w, double* U) {
 // Applies the diffusivity cap to transport coefficients evaluated at density n.
 // Caps the kinetic parts of mu and kappa (Coefficients::mu_kinetic, kappa_kinetic) evaluated at density
 // n; the collisional parts, which carry the dense layer's viscosity and conduction, are left alone.
+// Written with selects (no branches on the data) so that the per-cell loops vectorise.
 inline void cap_diffusivities(Coefficients& c, double n, const ModelParams& m) {
   if (m.diffusivity_max <= 0) return;
   const double d = n * m.diffusivity_max;
-  if (c.mu_kinetic > d) c.mu -= c.mu_kinetic - d;
-  if (c.kappa_kinetic > 1.5 * d) c.kappa -= c.kappa_kinetic - 1.5 * d;
+  c.mu = c.mu_kinetic > d ? c.mu - (c.mu_kinetic - d) : c.mu;
+  c.kappa = c.kappa_kinetic > 1.5 * d ? c.kappa - (c.kappa_kinetic - 1.5 * d) : c.kappa;
 }
 
 }  // namespace continuum

@@ -1,0 +1,145 @@
+// The vectorised RHS kernel (rhs.cpp: SSE2, AVX2 and AVX-512 clones) against the face-by-face reference
+// kernel (rhs_reference.cpp), bit for bit. The fast kernel is a restructuring of the same arithmetic
+// (same operations in the same order per value), so any difference -- a reordered sum, a contracted
+// multiply-add, a select that picks a different branch than the reference's if -- is a bug. The states
+// cover every branch the kernels take: density and temperature below their floors, solid fractions in
+// all three pieces of g0 (Carnahan-Starling, Torquato, the tangent beyond nu_max), the diffusivity cap
+// on and off, the dense-transport clip, limiter slopes of both signs and zero, every flux scheme and
+// limiter, every wall condition (inelastic walls take their own loop), the 3-D box and the 1-D column.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "core/rng.hpp"
+#include "solver_fixtures.hpp"
+
+using namespace cont_test;
+using continuum::FluxScheme;
+using continuum::Limiter;
+using continuum::RhsVariant;
+
+namespace {
+
+// Random state keyed by the global cell index: a dense bottom (nu up to ~0.66, beyond nu_max = 0.63),
+// a dilute top (n down to 1e-8, below the floor), random velocities of both signs, temperatures from
+// below the floor to O(1); one cell in 16 gets a constant neighbourhood value (zero slopes).
+void rough_state(continuum::Solver& s, std::uint64_t seed) {
+  const auto& st = s.settings();
+  const core::Philox rng(seed, core::Stream::pattern_test);
+  s.set_state([&](int i, int j, int k, double* U) {
+    const std::uint64_t id = std::uint64_t(i + st.cells[0] * (j + st.cells[1] * k));
+    const auto r = rng.uniforms(id, 0), q = rng.uniforms(id, 1);
+    const double frac = double(k) / st.cells[2];
+    double n = 1.3 * std::pow(1e-8 / 1.3, frac) * (0.9 + 0.2 * r[0]);
+    if (q[3] < 1.0 / 16) n = 0.5;
+    const double ux = r[1] - 0.5, uy = 0.5 - r[2], uz = 2 * (r[3] - 0.5);
+    const double T = q[0] < 0.1 ? 1e-9 : 0.5 * q[1];
+    U[0] = n;
+    U[1] = n * ux;
+    U[2] = n * uy;
+    U[3] = n * uz;
+    U[4] = n * (0.5 * (ux * ux + uy * uy + uz * uz) + 1.5 * T);
+  });
+}
+
+struct Variant {
+  std::string name;
+  continuum::SolverSettings s;
+};
+
+// Number of RHS values of each supported fast variant that differ from the reference's (all must be 0).
+void expect_identical(const Variant& v) {
+  continuum::Solver solver(PETSC_COMM_SELF, v.s);
+  rough_state(solver, 11);
+  solver.kernel().set_variant(RhsVariant::reference);
+  const auto ref = rhs_of(solver, 0.3);
+  int tested = 0;
+  for (auto var : {RhsVariant::portable, RhsVariant::avx2, RhsVariant::avx512}) {
+    if (!continuum::rhs_variant_supported(var)) continue;
+    solver.kernel().set_variant(var);
+    const auto r = rhs_of(solver, 0.3);
+    ASSERT_EQ(r.size(), ref.size());
+    std::size_t differ = 0, nonfinite = 0;
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      // Compare the bits (NaN == NaN would fail a value comparison; the states here give none).
+      differ += std::memcmp(&r[i], &ref[i], sizeof(double)) != 0;
+      nonfinite += !std::isfinite(ref[i]);
+    }
+    EXPECT_EQ(differ, 0u) << v.name << " " << continuum::rhs_variant_name(var) << ": of " << r.size();
+    EXPECT_EQ(nonfinite, 0u) << v.name;
+    ++tested;
+  }
+  EXPECT_GE(tested, 1);
+}
+
+continuum::SolverSettings base(std::array<int, 3> cells, bool walls) {
+  auto s = box_settings(cells, {2.0, 1.5, 0.25}, walls);
+  s.gravity = 1.0;
+  s.drive_gamma = 2.2;
+  s.drive_omega = 1.3;
+  s.model.density_floor = 1e-6;
+  s.model.temperature_floor = 1e-6;
+  s.model.diffusivity_max = 3;
+  return s;
+}
+
+}  // namespace
+
+TEST(Kernel, FastVariantsEqualReferenceBitForBit) {
+  std::vector<Variant> vs;
+  for (auto flux : {FluxScheme::central, FluxScheme::rusanov, FluxScheme::muscl, FluxScheme::muscl_z})
+    for (bool walls : {true, false}) {
+      auto s = base({7, 5, 24}, walls);
+      s.model.flux = flux;
+      vs.push_back({"3-D flux " + std::to_string(int(flux)) + (walls ? " walls" : " periodic"), s});
+    }
+  for (auto lim : {Limiter::minmod, Limiter::van_leer, Limiter::none}) {
+    auto s = base({6, 6, 20}, true);
+    s.model.flux = FluxScheme::muscl;
+    s.model.limiter = lim;
+    vs.push_back({"limiter " + std::to_string(int(lim)), s});
+  }
+  {
+    auto s = base({6, 5, 20}, true);  // both walls inelastic, no slip; cooling off; no cap; clip
+    s.model.bottom = {continuum::TangentialBC::no_slip, continuum::ThermalBC::inelastic, 0.6, 1.0};
+    s.model.top = {continuum::TangentialBC::no_slip, continuum::ThermalBC::inelastic, 0.8, 1.0};
+    s.model.cooling = false;
+    s.model.diffusivity_max = 0;
+    s.model.closures.nu_transport = 0.6;
+    vs.push_back({"inelastic walls", s});
+  }
+  {
+    auto s = base({5, 6, 20}, true);  // thermal plate, inelastic ceiling; no lateral dissipation
+    s.model.bottom = {continuum::TangentialBC::free_slip, continuum::ThermalBC::thermal, 0.7, 0.8};
+    s.model.top.thermal = continuum::ThermalBC::inelastic;
+    s.model.lateral_dissipation = 0;
+    vs.push_back({"thermal plate", s});
+  }
+  for (auto flux : {FluxScheme::central, FluxScheme::muscl_z}) {
+    auto s = base({1, 1, 64}, true);  // the column
+    s.model.flux = flux;
+    s.model.bottom.thermal = continuum::ThermalBC::inelastic;
+    vs.push_back({"column flux " + std::to_string(int(flux)), s});
+  }
+  {
+    auto s = base({1, 1, 3000}, true);  // a column longer than one slab of the kernel
+    vs.push_back({"long column", s});
+  }
+  {
+    auto s = base({21, 21, 13}, true);  // slabs of 2 planes and a last one of 1
+    vs.push_back({"wide box", s});
+  }
+  for (const auto& v : vs) expect_identical(v);
+}
+
+TEST(Kernel, VariantSelection) {
+  EXPECT_TRUE(continuum::rhs_variant_supported(RhsVariant::portable));
+  EXPECT_TRUE(continuum::rhs_variant_supported(RhsVariant::reference));
+  continuum::RhsKernel k(continuum::ModelParams{}, RhsVariant::best);
+  EXPECT_NE(k.variant(), RhsVariant::best);
+  EXPECT_NE(k.variant(), RhsVariant::reference);
+  EXPECT_TRUE(continuum::rhs_variant_supported(k.variant()));
+}
