@@ -4,10 +4,16 @@
 // -steps steps and are scaled by the steps per cycle measured on the full cycle (the step count is set
 // by the layer's physics and dz, not by the box). Run it under mpiexec -n 1 and -n 2.
 //
+// -variants lists the RHS kernels to time (default "reference,best": the face-by-face reference and the
+// fastest vectorised clone); with -full 0 each (box, kernel) pair runs -steps steps from the initial
+// layer -reps times, kernels interleaved, and the median per-step time is reported (both kernels give
+// the same bits, hence the same steps).
+//
 //   mpiexec -n 2 bench_continuum_cycle -boxes 42,126 -dz 0.5 -height 80 -steps 40
 //   bench_continuum_cycle -boxes 42,126 -full 0 -steps_per_cycle 3600 -steps 20   (no full cycle)
 #include <petscsys.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +24,7 @@
 #include "continuum/initial_condition.hpp"
 #include "continuum/solver.hpp"
 #include "core/app.hpp"
+#include "core/error.hpp"
 #include "core/log.hpp"
 #include "core/units.hpp"
 
@@ -39,6 +46,25 @@ int main(int argc, char** argv) {
     PetscOptionsGetInt(nullptr, nullptr, "-full", &full, nullptr);
     PetscReal given_spc = 0;  // steps per cycle measured elsewhere (when no box runs a full cycle)
     PetscOptionsGetReal(nullptr, nullptr, "-steps_per_cycle", &given_spc, nullptr);
+    char variants_s[256] = "reference,best";
+    PetscOptionsGetString(nullptr, nullptr, "-variants", variants_s, sizeof variants_s, nullptr);
+    PetscInt reps = 3;
+    PetscOptionsGetInt(nullptr, nullptr, "-reps", &reps, nullptr);
+    std::vector<continuum::RhsVariant> variants;
+    {
+      std::stringstream vs(variants_s);
+      std::string v;
+      while (std::getline(vs, v, ',')) {
+        bool found = false;
+        for (auto c : {continuum::RhsVariant::reference, continuum::RhsVariant::portable, continuum::RhsVariant::avx2,
+                       continuum::RhsVariant::avx512, continuum::RhsVariant::best})
+          if (v == continuum::rhs_variant_name(c)) {
+            variants.push_back(c);
+            found = true;
+          }
+        if (!found) throw core::Error("-variants: unknown kernel " + v);
+      }
+    }
     const double gamma = 2.2, fstar = 0.4174, H = 5.4;
     const double f = fstar / std::sqrt(H), period = 1 / f, omega = 2 * core::pi * f;
     double steps_per_cycle = given_spc;
@@ -57,7 +83,6 @@ int main(int argc, char** argv) {
       st.dt_max = 0.05;
       st.drive_gamma = gamma;
       st.drive_omega = omega;
-      continuum::Solver solver(comm, st);
       continuum::LayerSpec ls;
       ls.pour_fraction = core::pi / H;
       ls.nx = st.cells[0];
@@ -65,28 +90,44 @@ int main(int argc, char** argv) {
       ls.nz = st.cells[2];
       ls.dz = dz;
       const continuum::InitialLayer layer(ls, st.model);
-      solver.set_state([&](int i, int j, int k, double* U) { layer.cell(i, j, k, U); });
-      MPI_Barrier(comm);
-      const double t0 = now();
-      long long n = 0;
-      if (L <= full) {
-        while (solver.time() < period) {
-          solver.step(period, continuum::Limit::cycle_end);
-          ++n;
+      std::vector<std::vector<double>> per_step(variants.size());
+      std::vector<long long> nsteps(variants.size(), 0);
+      const int nrep = L <= full ? 1 : int(reps);
+      for (int r = 0; r < nrep; ++r)
+        for (std::size_t v = 0; v < variants.size(); ++v) {
+          continuum::Solver solver(comm, st);
+          solver.kernel().set_variant(variants[v]);
+          solver.set_state([&](int i, int j, int k, double* U) { layer.cell(i, j, k, U); });
+          MPI_Barrier(comm);
+          const double t0 = now();
+          long long n = 0;
+          if (L <= full) {
+            while (solver.time() < period) {
+              solver.step(period, continuum::Limit::cycle_end);
+              ++n;
+            }
+            steps_per_cycle = double(n);
+          } else {
+            for (; n < steps; ++n) solver.step(1e300, continuum::Limit::cycle_end);
+          }
+          double t = now() - t0, tmax;
+          MPI_Allreduce(&t, &tmax, 1, MPI_DOUBLE, MPI_MAX, comm);
+          per_step[v].push_back(tmax / double(n));
+          nsteps[v] = n;
         }
-        steps_per_cycle = double(n);
-      } else {
-        for (; n < steps; ++n) solver.step(1e300, continuum::Limit::cycle_end);
+      double base = 0;
+      for (std::size_t v = 0; v < variants.size(); ++v) {
+        std::vector<double> ps = per_step[v];
+        std::sort(ps.begin(), ps.end());
+        const double med = ps[ps.size() / 2];
+        if (v == 0) base = med;
+        core::info(comm,
+                   "cycle %dx%d (%d x %d x %d cells, dz %g, %d rank(s)), RHS kernel %s: %lld steps x %d = %.3g s/step "
+                   "(median); %s %.1f s per cycle (%.0f steps/cycle); %.2fx the first kernel's time",
+                   L, L, st.cells[0], st.cells[1], st.cells[2], double(dz), core::comm_size(comm),
+                   continuum::rhs_variant_name(variants[v]), nsteps[v], nrep, med, L <= full ? "measured" : "scaled",
+                   med * steps_per_cycle, steps_per_cycle, med / base);
       }
-      double t = now() - t0, tmax;
-      MPI_Allreduce(&t, &tmax, 1, MPI_DOUBLE, MPI_MAX, comm);
-      const double per_step = tmax / double(n);
-      const double per_cycle = per_step * steps_per_cycle;
-      core::info(comm,
-                 "cycle %dx%d (%d x %d x %d cells, dz %g, %d rank(s)): %lld steps in %.2f s = %.3g s/step; %s %.1f s "
-                 "per cycle (%.0f steps/cycle)",
-                 L, L, st.cells[0], st.cells[1], st.cells[2], double(dz), core::comm_size(comm), n, tmax, per_step,
-                 L <= full ? "measured" : "scaled", per_cycle, steps_per_cycle);
     }
     return 0;
   });

@@ -98,7 +98,7 @@ CONT_INLINE void face_run(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f
   double* __restrict F4 = a.F[4] + f0;
   const std::ptrdiff_t sD = a.sD, s1 = a.s1, s2 = a.s2;
   const double idD = a.idD, q1 = a.q1, q2 = a.q2, eps4 = a.eps4;
-  const Closures& cl = *a.cl;
+  const Closures cl = *a.cl;
   const std::ptrdiff_t in_off = a.in_off;
   const bool plate = a.plate;
   const double e_wall = a.e_wall;
@@ -199,8 +199,9 @@ struct PrimArgs {
 
 template <bool NeedC>
 CONT_INLINE void prim_run(const PrimArgs& a, std::ptrdiff_t count) {
-  const ModelParams& m = *a.model;
-  const Closures& cl = *a.cl;
+  // Local copies: their members are then loop invariants the vectoriser can keep in registers.
+  const ModelParams m = *a.model;
+  const Closures cl = *a.cl;
   alignas(64) double V[ndof][chunk];
   for (std::ptrdiff_t c0 = 0; c0 < count; c0 += chunk) {
     const std::ptrdiff_t len = std::min(chunk, count - c0);

@@ -31,32 +31,93 @@ const char* limit_name(Limit l) {
   return "?";
 }
 
-Rates local_rates(const Box& b, const double* u, const ModelParams& m, const Closures& cl) {
+namespace {
+
+// The per-cell rates are computed in vectorised chunks (the closures dominate: divisions and square
+// roots), the maxima then taken in cell order by the same scalar code as before, so the result is the
+// same to the bit (max is exact; NaN handling and the non-finite check unchanged). The interleaved
+// state is transposed per chunk by single-stride loops (GCC 12 does not vectorise groups of 5).
+constexpr std::ptrdiff_t chunk = 256;
+
+struct RateArgs {
+  const double* u;
+  std::ptrdiff_t count;
+  const ModelParams* m;
+  const Closures* cl;
+  double inv[3], inv2;
+};
+
+[[gnu::always_inline]] inline Rates rates_body(const RateArgs& a) {
+  // Local copies: their members are then loop invariants the vectoriser can keep in registers (loads
+  // through the pointers might alias the chunk arrays).
+  const ModelParams m = *a.m;
+  const Closures cl = *a.cl;
+  const double inv0 = a.inv[0], inv1 = a.inv[1], inv2d = a.inv[2], inv2 = a.inv2;
+  alignas(64) double V[ndof][chunk];
+  alignas(64) double adv[chunk], visc[chunk], cond[chunk], cool[chunk];
   Rates r;
-  double inv[3], inv2 = 0;
-  for (int d = 0; d < 3; ++d) {
-    inv[d] = b.active(d) ? 1.0 / m.spacing[d] : 0.0;
-    inv2 += inv[d] * inv[d];
-  }
-  const std::size_t n = b.owned_cells();
-  for (std::size_t c = 0; c < n; ++c) {
-    const Primitive w = to_primitive(u + ndof * c, m);
-    Coefficients k = cl.evaluate_with_sound_speed(w.n, w.T);
-    cap_diffusivities(k, w.n, m);
-    const double cs = std::sqrt(k.c2);
-    const double adv =
-        (std::fabs(w.ux) + cs) * inv[0] + (std::fabs(w.uy) + cs) * inv[1] + (std::fabs(w.uz) + cs) * inv[2];
-    const double in = 1.0 / w.n;
-    r.advective = std::max(r.advective, adv);
-    r.viscous = std::max(r.viscous, 2.0 * ((4.0 / 3.0) * k.mu + k.lambda) * in * inv2);
-    r.conductive = std::max(r.conductive, 2.0 * k.kappa * in * (2.0 / 3.0) * inv2);
-    if (m.cooling) r.cooling = std::max(r.cooling, k.gamma * in * (2.0 / 3.0) / w.T);
-    r.nu_max = std::max(r.nu_max, Closures::solid_fraction(u[ndof * c]));
-    // A non-finite state (NaN, inf) must stop the run: std::max ignores NaN, so make the rate infinite.
-    if (!std::isfinite(adv) || !std::isfinite(u[ndof * c]) || !std::isfinite(u[ndof * c + 4]))
-      r.advective = std::numeric_limits<double>::infinity();
+  for (std::ptrdiff_t c0 = 0; c0 < a.count; c0 += chunk) {
+    const std::ptrdiff_t len = std::min(chunk, a.count - c0);
+    const double* __restrict u = a.u + ndof * c0;
+    for (int v = 0; v < ndof; ++v) {
+      double* __restrict dst = V[v];
+      for (std::ptrdiff_t t = 0; t < len; ++t) dst[t] = u[ndof * t + v];
+    }
+    double* __restrict pa = adv;
+    double* __restrict pv = visc;
+    double* __restrict pc = cond;
+    double* __restrict pg = cool;
+    const double* __restrict v0 = V[0], * __restrict v1 = V[1], * __restrict v2 = V[2], * __restrict v3 = V[3], * __restrict v4 = V[4];
+#pragma GCC ivdep
+    for (std::ptrdiff_t t = 0; t < len; ++t) {
+      const double U[ndof] = {v0[t], v1[t], v2[t], v3[t], v4[t]};
+      const Primitive w = to_primitive(U, m);
+      Coefficients k = cl.evaluate_with_sound_speed(w.n, w.T);
+      cap_diffusivities(k, w.n, m);
+      const double cs = std::sqrt(k.c2);
+      pa[t] = (std::fabs(w.ux) + cs) * inv0 + (std::fabs(w.uy) + cs) * inv1 + (std::fabs(w.uz) + cs) * inv2d;
+      const double in = 1.0 / w.n;
+      pv[t] = 2.0 * ((4.0 / 3.0) * k.mu + k.lambda) * in * inv2;
+      pc[t] = 2.0 * k.kappa * in * (2.0 / 3.0) * inv2;
+      pg[t] = k.gamma * in * (2.0 / 3.0) / w.T;
+    }
+    for (std::ptrdiff_t t = 0; t < len; ++t) {
+      r.advective = std::max(r.advective, adv[t]);
+      r.viscous = std::max(r.viscous, visc[t]);
+      r.conductive = std::max(r.conductive, cond[t]);
+      if (m.cooling) r.cooling = std::max(r.cooling, cool[t]);
+      r.nu_max = std::max(r.nu_max, Closures::solid_fraction(V[0][t]));
+      // A non-finite state (NaN, inf) must stop the run: std::max ignores NaN, so make the rate infinite.
+      if (!std::isfinite(adv[t]) || !std::isfinite(V[0][t]) || !std::isfinite(V[4][t]))
+        r.advective = std::numeric_limits<double>::infinity();
+    }
   }
   return r;
+}
+
+Rates rates_portable(const RateArgs& a) {
+  return rates_body(a);
+}
+__attribute__((target("avx2"))) Rates rates_avx2(const RateArgs& a) {
+  return rates_body(a);
+}
+__attribute__((target("avx512f"))) Rates rates_avx512(const RateArgs& a) {
+  return rates_body(a);
+}
+
+}  // namespace
+
+Rates local_rates(const Box& b, const double* u, const ModelParams& m, const Closures& cl) {
+  RateArgs a{u, std::ptrdiff_t(b.owned_cells()), &m, &cl, {0, 0, 0}, 0};
+  for (int d = 0; d < 3; ++d) {
+    a.inv[d] = b.active(d) ? 1.0 / m.spacing[d] : 0.0;
+    a.inv2 += a.inv[d] * a.inv[d];
+  }
+  // The widest clone the processor runs (all give the same bits).
+  static const auto fn = __builtin_cpu_supports("avx512f") ? &rates_avx512
+                         : __builtin_cpu_supports("avx2")  ? &rates_avx2
+                                                           : &rates_portable;
+  return fn(a);
 }
 
 double TimeStepPolicy::physical_dt(const Rates& r, Limit* which) const {

@@ -6,6 +6,7 @@
 // all three pieces of g0 (Carnahan-Starling, Torquato, the tangent beyond nu_max), the diffusivity cap
 // on and off, the dense-transport clip, limiter slopes of both signs and zero, every flux scheme and
 // limiter, every wall condition (inelastic walls take their own loop), the 3-D box and the 1-D column.
+// The time-step rates (also vectorised) are compared with the direct per-cell loop.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <cstring>
 #include <string>
 
+#include "continuum/time_step.hpp"
 #include "core/rng.hpp"
 #include "solver_fixtures.hpp"
 
@@ -142,4 +144,46 @@ TEST(Kernel, VariantSelection) {
   EXPECT_NE(k.variant(), RhsVariant::best);
   EXPECT_NE(k.variant(), RhsVariant::reference);
   EXPECT_TRUE(continuum::rhs_variant_supported(k.variant()));
+}
+
+// The time-step rates (time_step.cpp, vectorised in chunks) against the direct per-cell loop written
+// out here: the same maxima to the bit, including the non-finite check.
+TEST(Kernel, RatesEqualDirectPerCellLoop) {
+  for (bool column : {false, true}) {
+    auto s = base(column ? std::array<int, 3>{1, 1, 700} : std::array<int, 3>{9, 7, 30}, true);
+    continuum::Solver solver(PETSC_COMM_SELF, s);
+    rough_state(solver, 5);
+    const auto& b = solver.box();
+    const auto& m = solver.settings().model;
+    const auto& cl = solver.kernel().closures();
+    continuum::Rates fast, direct;
+    solver.with_owned([&](const double* u) {
+      fast = continuum::local_rates(b, u, m, cl);
+      double inv[3], inv2 = 0;
+      for (int d = 0; d < 3; ++d) {
+        inv[d] = b.active(d) ? 1.0 / m.spacing[d] : 0.0;
+        inv2 += inv[d] * inv[d];
+      }
+      for (std::size_t c = 0; c < b.owned_cells(); ++c) {
+        const auto w = continuum::to_primitive(u + ndof * c, m);
+        auto k = cl.evaluate_with_sound_speed(w.n, w.T);
+        continuum::cap_diffusivities(k, w.n, m);
+        const double cs = std::sqrt(k.c2);
+        const double adv =
+            (std::fabs(w.ux) + cs) * inv[0] + (std::fabs(w.uy) + cs) * inv[1] + (std::fabs(w.uz) + cs) * inv[2];
+        const double in = 1.0 / w.n;
+        direct.advective = std::max(direct.advective, adv);
+        direct.viscous = std::max(direct.viscous, 2.0 * ((4.0 / 3.0) * k.mu + k.lambda) * in * inv2);
+        direct.conductive = std::max(direct.conductive, 2.0 * k.kappa * in * (2.0 / 3.0) * inv2);
+        direct.cooling = std::max(direct.cooling, k.gamma * in * (2.0 / 3.0) / w.T);
+        direct.nu_max = std::max(direct.nu_max, continuum::Closures::solid_fraction(u[ndof * c]));
+      }
+    });
+    EXPECT_EQ(fast.advective, direct.advective) << column;
+    EXPECT_EQ(fast.nu_max, direct.nu_max) << column;
+    EXPECT_EQ(fast.viscous, direct.viscous) << column;
+    EXPECT_EQ(fast.conductive, direct.conductive) << column;
+    EXPECT_EQ(fast.cooling, direct.cooling) << column;
+    EXPECT_GT(direct.viscous, 0);
+  }
 }
