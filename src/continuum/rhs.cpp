@@ -198,13 +198,13 @@ struct PrimArgs {
 };
 
 template <bool NeedC>
-CONT_INLINE void prim_run(const PrimArgs& a, std::ptrdiff_t count) {
+CONT_INLINE void prim_run(const PrimArgs& a, std::ptrdiff_t begin, std::ptrdiff_t count) {
   // Local copies: their members are then loop invariants the vectoriser can keep in registers.
   const ModelParams m = *a.model;
   const Closures cl = *a.cl;
   alignas(64) double V[ndof][chunk];
-  for (std::ptrdiff_t c0 = 0; c0 < count; c0 += chunk) {
-    const std::ptrdiff_t len = std::min(chunk, count - c0);
+  for (std::ptrdiff_t c0 = begin; c0 < begin + count; c0 += chunk) {
+    const std::ptrdiff_t len = std::min(chunk, begin + count - c0);
     const double* __restrict u = a.u + ndof * c0;
     for (int v = 0; v < ndof; ++v) {
       double* __restrict dst = V[v];
@@ -248,84 +248,84 @@ CONT_INLINE void prim_run(const PrimArgs& a, std::ptrdiff_t count) {
   }
 }
 
-// -div F + S for a run of owned cells: ghosted indices g0 + t, slab-relative face index f0 + t, owned
-// index o0 + t. Computed per chunk into L1-resident arrays, then interleaved into the output.
+// -div F + S for the cells with ghosted indices g0 + t, t < len (a slab's flat range: lanes in ghost
+// columns are computed and never used), written at slab-relative index f0 + t of the R arrays; the
+// owned rows are then interleaved into the output by interleave_run.
 struct SumArgs {
   const double* F[3][ndof];
+  double* R[ndof];       // slab results, slab-relative index
   std::ptrdiff_t sf[3];  // plus-face offset per direction (the ghosted strides)
   double id[3];
   const double* rho;  // raw n and n u_z (ghosted layout)
   const double* mz;
   const double* gam;
   double g_eff;
-  double* rhs;
 };
 
 template <bool AX, bool AY, bool Cool>
-CONT_INLINE void sum_run(const SumArgs& a, std::ptrdiff_t g0, std::ptrdiff_t f0, std::ptrdiff_t o0,
-                         std::ptrdiff_t len_all) {
+CONT_INLINE void sum_run(const SumArgs& a, std::ptrdiff_t g0, std::ptrdiff_t f0, std::ptrdiff_t len) {
   const double g_eff = a.g_eff;
   const std::ptrdiff_t sx = a.sf[0], sy = a.sf[1], sz = a.sf[2];
   const double idx = a.id[0], idy = a.id[1], idz = a.id[2];
-  alignas(64) double Rb[ndof][chunk];
-  for (std::ptrdiff_t c0 = 0; c0 < len_all; c0 += chunk) {
-    const std::ptrdiff_t len = std::min(chunk, len_all - c0);
-    const std::ptrdiff_t f = f0 + c0, g = g0 + c0;
-    // An inactive direction has no flux arrays (its pointers stay null and unused).
-    auto at = [&](int d, int c) { return a.F[d][c] ? a.F[d][c] + f : nullptr; };
-    const double* __restrict X0 = at(0, 0), * __restrict X1 = at(0, 1), * __restrict X2 = at(0, 2), * __restrict X3 = at(0, 3), * __restrict X4 = at(0, 4);
-    const double* __restrict Y0 = at(1, 0), * __restrict Y1 = at(1, 1), * __restrict Y2 = at(1, 2), * __restrict Y3 = at(1, 3), * __restrict Y4 = at(1, 4);
-    const double* __restrict Z0 = at(2, 0), * __restrict Z1 = at(2, 1), * __restrict Z2 = at(2, 2), * __restrict Z3 = at(2, 3), * __restrict Z4 = at(2, 4);
-    const double* __restrict rho = a.rho + g;
-    const double* __restrict mz = a.mz + g;
-    const double* __restrict gam = a.gam + g;
-    double* __restrict R0 = Rb[0];
-    double* __restrict R1 = Rb[1];
-    double* __restrict R2 = Rb[2];
-    double* __restrict R3 = Rb[3];
-    double* __restrict R4 = Rb[4];
+  // An inactive direction has no flux arrays (its pointers stay null and unused).
+  auto at = [&](int d, int c) { return a.F[d][c] ? a.F[d][c] + f0 : nullptr; };
+  const double* __restrict X0 = at(0, 0), * __restrict X1 = at(0, 1), * __restrict X2 = at(0, 2), * __restrict X3 = at(0, 3), * __restrict X4 = at(0, 4);
+  const double* __restrict Y0 = at(1, 0), * __restrict Y1 = at(1, 1), * __restrict Y2 = at(1, 2), * __restrict Y3 = at(1, 3), * __restrict Y4 = at(1, 4);
+  const double* __restrict Z0 = at(2, 0), * __restrict Z1 = at(2, 1), * __restrict Z2 = at(2, 2), * __restrict Z3 = at(2, 3), * __restrict Z4 = at(2, 4);
+  const double* __restrict rho = a.rho + g0;
+  const double* __restrict mz = a.mz + g0;
+  const double* __restrict gam = a.gam + g0;
+  double* __restrict R0 = a.R[0] + f0;
+  double* __restrict R1 = a.R[1] + f0;
+  double* __restrict R2 = a.R[2] + f0;
+  double* __restrict R3 = a.R[3] + f0;
+  double* __restrict R4 = a.R[4] + f0;
 #pragma GCC ivdep
-    for (std::ptrdiff_t t = 0; t < len; ++t) {
-      double r0 = 0, r1 = 0, r2 = 0, r3 = 0, r4 = 0;
-      if constexpr (AX) {
-        r0 -= (X0[t + sx] - X0[t]) * idx;
-        r1 -= (X1[t + sx] - X1[t]) * idx;
-        r2 -= (X2[t + sx] - X2[t]) * idx;
-        r3 -= (X3[t + sx] - X3[t]) * idx;
-        r4 -= (X4[t + sx] - X4[t]) * idx;
-      }
-      if constexpr (AY) {
-        r0 -= (Y0[t + sy] - Y0[t]) * idy;
-        r1 -= (Y1[t + sy] - Y1[t]) * idy;
-        r2 -= (Y2[t + sy] - Y2[t]) * idy;
-        r3 -= (Y3[t + sy] - Y3[t]) * idy;
-        r4 -= (Y4[t + sy] - Y4[t]) * idy;
-      }
-      r0 -= (Z0[t + sz] - Z0[t]) * idz;
-      r1 -= (Z1[t + sz] - Z1[t]) * idz;
-      r2 -= (Z2[t + sz] - Z2[t]) * idz;
-      r3 -= (Z3[t + sz] - Z3[t]) * idz;
-      r4 -= (Z4[t + sz] - Z4[t]) * idz;
-      r3 -= rho[t] * g_eff;
-      r4 -= mz[t] * g_eff;
-      if constexpr (Cool) r4 -= gam[t];
-      R0[t] = r0;
-      R1[t] = r1;
-      R2[t] = r2;
-      R3[t] = r3;
-      R4[t] = r4;
+  for (std::ptrdiff_t t = 0; t < len; ++t) {
+    double r0 = 0, r1 = 0, r2 = 0, r3 = 0, r4 = 0;
+    if constexpr (AX) {
+      r0 -= (X0[t + sx] - X0[t]) * idx;
+      r1 -= (X1[t + sx] - X1[t]) * idx;
+      r2 -= (X2[t + sx] - X2[t]) * idx;
+      r3 -= (X3[t + sx] - X3[t]) * idx;
+      r4 -= (X4[t + sx] - X4[t]) * idx;
     }
-    double* __restrict out = a.rhs + ndof * (o0 + c0);
-    for (int v = 0; v < ndof; ++v) {
-      const double* __restrict src = Rb[v];
-      for (std::ptrdiff_t t = 0; t < len; ++t) out[ndof * t + v] = src[t];
+    if constexpr (AY) {
+      r0 -= (Y0[t + sy] - Y0[t]) * idy;
+      r1 -= (Y1[t + sy] - Y1[t]) * idy;
+      r2 -= (Y2[t + sy] - Y2[t]) * idy;
+      r3 -= (Y3[t + sy] - Y3[t]) * idy;
+      r4 -= (Y4[t + sy] - Y4[t]) * idy;
     }
+    r0 -= (Z0[t + sz] - Z0[t]) * idz;
+    r1 -= (Z1[t + sz] - Z1[t]) * idz;
+    r2 -= (Z2[t + sz] - Z2[t]) * idz;
+    r3 -= (Z3[t + sz] - Z3[t]) * idz;
+    r4 -= (Z4[t + sz] - Z4[t]) * idz;
+    r3 -= rho[t] * g_eff;
+    r4 -= mz[t] * g_eff;
+    if constexpr (Cool) r4 -= gam[t];
+    R0[t] = r0;
+    R1[t] = r1;
+    R2[t] = r2;
+    R3[t] = r3;
+    R4[t] = r4;
+  }
+}
+
+// One owned row of slab results (slab-relative f0 + t) into the interleaved output (owned o0 + t).
+CONT_INLINE void interleave_run(double* const R[ndof], std::ptrdiff_t f0, double* rhs, std::ptrdiff_t o0,
+                                std::ptrdiff_t len) {
+  double* __restrict out = rhs + ndof * o0;
+  for (int v = 0; v < ndof; ++v) {
+    const double* __restrict src = R[v] + f0;
+    for (std::ptrdiff_t t = 0; t < len; ++t) out[ndof * t + v] = src[t];
   }
 }
 
 using FaceFn = void (*)(const FaceArgs&, std::ptrdiff_t, std::ptrdiff_t, std::ptrdiff_t);
-using PrimFn = void (*)(const PrimArgs&, std::ptrdiff_t);
-using SumFn = void (*)(const SumArgs&, std::ptrdiff_t, std::ptrdiff_t, std::ptrdiff_t, std::ptrdiff_t);
+using PrimFn = void (*)(const PrimArgs&, std::ptrdiff_t, std::ptrdiff_t);
+using SumFn = void (*)(const SumArgs&, std::ptrdiff_t, std::ptrdiff_t, std::ptrdiff_t);
 
 // The three clones of every loop: baseline ISA, AVX2, AVX-512.
 #define CONT_CLONES(SUFFIX, TARGET)                                                                         \
@@ -334,13 +334,12 @@ using SumFn = void (*)(const SumArgs&, std::ptrdiff_t, std::ptrdiff_t, std::ptrd
     face_run<D, I, Lim, Wall>(a, R0, f0, len);                                                              \
   }                                                                                                         \
   template <bool NeedC>                                                                                     \
-  TARGET void prims_##SUFFIX(const PrimArgs& a, std::ptrdiff_t count) {                                     \
-    prim_run<NeedC>(a, count);                                                                              \
+  TARGET void prims_##SUFFIX(const PrimArgs& a, std::ptrdiff_t begin, std::ptrdiff_t count) {               \
+    prim_run<NeedC>(a, begin, count);                                                                       \
   }                                                                                                         \
   template <bool AX, bool AY, bool Cool>                                                                    \
-  TARGET void sums_##SUFFIX(const SumArgs& a, std::ptrdiff_t g0, std::ptrdiff_t f0, std::ptrdiff_t o0,      \
-                            std::ptrdiff_t len) {                                                           \
-    sum_run<AX, AY, Cool>(a, g0, f0, o0, len);                                                              \
+  TARGET void sums_##SUFFIX(const SumArgs& a, std::ptrdiff_t g0, std::ptrdiff_t f0, std::ptrdiff_t len) {   \
+    sum_run<AX, AY, Cool>(a, g0, f0, len);                                                                  \
   }
 
 CONT_CLONES(portable, )
@@ -465,39 +464,50 @@ void RhsKernel::set_variant(RhsVariant v) {
   m_variant = v;
 }
 
-void RhsKernel::primitives(const Box& box, const double* u) {
+// Sizes the work arrays; the values are computed plane by plane inside fluxes(), just before the
+// slab that first reads them, so that they are still in cache when the face loops read them.
+void RhsKernel::primitives(const Box& box, const double* /*u*/) {
   const std::size_t n = box.ghost_cells();
   for (auto* v : {&m_n, &m_ux, &m_uy, &m_uz, &m_T, &m_p, &m_E, &m_mu, &m_lam, &m_kap, &m_gam, &m_rho, &m_mz})
     v->resize(n);
-  const bool need_c = m_model.flux != FluxScheme::central;
-  if (need_c) m_c.resize(n);
-  const PrimArgs a{u,
-                   m_n.data(),
-                   m_ux.data(),
-                   m_uy.data(),
-                   m_uz.data(),
-                   m_T.data(),
-                   m_p.data(),
-                   m_E.data(),
-                   m_mu.data(),
-                   m_lam.data(),
-                   m_kap.data(),
-                   m_gam.data(),
-                   need_c ? m_c.data() : nullptr,
-                   m_rho.data(),
-                   m_mz.data(),
-                   &m_model,
-                   &m_closures};
-  pick_prim(m_variant, need_c)(a, std::ptrdiff_t(n));
+  if (m_model.flux != FluxScheme::central) m_c.resize(n);
 }
 
-void RhsKernel::fluxes(const Box& b, double g_eff, double* rhs) {
+void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs) {
   const bool act[3] = {b.active(0), b.active(1), b.active(2)};
   const std::ptrdiff_t st[3] = {b.stride(0), b.stride(1), b.stride(2)};
   const std::ptrdiff_t plane = st[2];  // ghosted cells per z plane
   const int s0 = b.start[0], s1 = b.start[1], n0 = b.size[0], n1 = b.size[1];
   const int kbeg = b.start[2], kend = b.start[2] + b.size[2], nzg = b.global[2];
   auto gidx = [&](int i, int j, int k) { return std::ptrdiff_t(b.ghost_index(i, j, k)); };
+
+  // Primitives of ghosted planes [0, done) are computed; prims_upto(k) extends that to global plane k.
+  const bool need_c = m_model.flux != FluxScheme::central;
+  const PrimArgs pa{u,
+                    m_n.data(),
+                    m_ux.data(),
+                    m_uy.data(),
+                    m_uz.data(),
+                    m_T.data(),
+                    m_p.data(),
+                    m_E.data(),
+                    m_mu.data(),
+                    m_lam.data(),
+                    m_kap.data(),
+                    m_gam.data(),
+                    need_c ? m_c.data() : nullptr,
+                    m_rho.data(),
+                    m_mz.data(),
+                    &m_model,
+                    &m_closures};
+  const PrimFn prim = pick_prim(m_variant, need_c);
+  int done = 0;
+  auto prims_upto = [&](int k) {
+    const int p1 = std::min(b.ghost_size[2], k - b.ghost_start[2] + 1);
+    if (p1 <= done) return;
+    prim(pa, std::ptrdiff_t(done) * b.stride(2), std::ptrdiff_t(p1 - done) * b.stride(2));
+    done = p1;
+  };
 
   // Slab height: about 1000 owned cells per slab (a 21 x 21 plane: 2 planes; the column: all of it),
   // so the loops are long and the slab's fluxes stay in cache until they are differenced.
@@ -546,12 +556,16 @@ void RhsKernel::fluxes(const Box& b, double g_eff, double* rhs) {
   sa.mz = m_mz.data();
   sa.gam = m_gam.data();
   sa.g_eff = g_eff;
-  sa.rhs = rhs;
+  for (int c = 0; c < ndof; ++c) {
+    m_sum[c].resize(std::size_t(plane) * P);
+    sa.R[c] = m_sum[c].data();
+  }
   const SumFn sum = pick_sum(m_variant, act[0], act[1], m_model.cooling);
   const bool one_run = n0 * n1 == 1 && plane == 1;  // the column: a slab is one contiguous run
 
   for (int k0 = kbeg; k0 < kend; k0 += P) {
     const int k1 = std::min(k0 + P, kend);
+    prims_upto(k1 + 1);  // the slab's faces read planes k0 - 2 .. k1 + 1
     const std::ptrdiff_t base = gidx(b.ghost_start[0], b.ghost_start[1], k0);
     // z faces of planes kf0..k1 (the face below plane k has upper cell in plane k); the slab's bottom
     // faces are the previous slab's top faces, moved to the front of the buffer.
@@ -592,15 +606,19 @@ void RhsKernel::fluxes(const Box& b, double g_eff, double* rhs) {
       const std::ptrdiff_t R0 = gidx(s0, s1, k0), R1 = gidx(s0 + n0 - 1, s1 + n1, k1 - 1) + 1;
       face[1](fa[1], R0, R0 - base, R1 - R0);
     }
-    // Differences of the slab's fluxes, one run of contiguous owned cells at a time.
+    // Differences of the slab's fluxes over its flat range, then its owned rows into the output.
+    {
+      const std::ptrdiff_t G0 = gidx(s0, s1, k0), G1 = gidx(s0 + n0 - 1, s1 + n1 - 1, k1 - 1) + 1;
+      sum(sa, G0, G0 - base, G1 - G0);
+    }
     if (one_run) {
       const std::ptrdiff_t g = gidx(s0, s1, k0);
-      sum(sa, g, g - base, std::ptrdiff_t(b.owned_index(s0, s1, k0)), k1 - k0);
+      interleave_run(sa.R, g - base, rhs, std::ptrdiff_t(b.owned_index(s0, s1, k0)), k1 - k0);
     } else {
       for (int k = k0; k < k1; ++k)
         for (int j = s1; j < s1 + n1; ++j) {
           const std::ptrdiff_t g = gidx(s0, j, k);
-          sum(sa, g, g - base, std::ptrdiff_t(b.owned_index(s0, j, k)), n0);
+          interleave_run(sa.R, g - base, rhs, std::ptrdiff_t(b.owned_index(s0, j, k)), n0);
         }
     }
   }
@@ -612,7 +630,7 @@ void RhsKernel::evaluate(const Box& b, const double* u, double g_eff, double* rh
     return;
   }
   primitives(b, u);
-  fluxes(b, g_eff, rhs);
+  fluxes(b, u, g_eff, rhs);
 }
 
 }  // namespace continuum

@@ -60,7 +60,7 @@ class RhsKernel {
 
  private:
   void primitives(const Box& box, const double* u);
-  void fluxes(const Box& box, double g_eff, double* rhs);
+  void fluxes(const Box& box, const double* u, double g_eff, double* rhs);
 
   ModelParams m_model;
   Closures m_closures;
@@ -72,6 +72,7 @@ class RhsKernel {
   // Face fluxes of one slab, ndof arrays per direction, indexed by the ghosted index of the face's
   // upper cell minus the slab's first ghosted index; z holds one plane more (the slab's top faces).
   std::vector<double> m_flux[3][ndof];
+  std::vector<double> m_sum[ndof];  // -div F + S of one slab, same indexing (then interleaved out)
 };
 
 }  // namespace continuum
