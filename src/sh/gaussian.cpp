@@ -18,9 +18,6 @@ constexpr double layer_area = 0.00492867323399;  // area of each layer and of th
 struct Tables {
   double x[layers + 1];  // layer edges: x[0] = base strip width, x[1] = r, decreasing to x[256] = 0
   double f[layers + 1];  // exp(-x^2/2) at the edges
-  // 32-bit words: the rectangle test of layer i, (m 2^-23) x[i] < x[i+1] for the 23-bit uniform m, is
-  // exactly m < k32[i] (the product is monotone in m, so k32[i] is the first m that fails it).
-  std::int32_t k32[layers];
   Tables() {
     const double fr = std::exp(-0.5 * tail_r * tail_r);
     x[0] = layer_area / fr;
@@ -29,17 +26,6 @@ struct Tables {
       x[i] = std::sqrt(-2.0 * std::log(layer_area / x[i - 1] + std::exp(-0.5 * x[i - 1] * x[i - 1])));
     x[layers] = 0.0;
     for (int i = 0; i <= layers; ++i) f[i] = std::exp(-0.5 * x[i] * x[i]);
-    for (int i = 0; i < layers; ++i) {
-      std::int32_t lo = 0, hi = std::int32_t(1) << 23;  // the first failing m lies in [lo, hi]
-      while (lo < hi) {
-        const std::int32_t mid = lo + (hi - lo) / 2;
-        if (double(mid) * 0x1.0p-23 * x[i] < x[i + 1])
-          lo = mid + 1;
-        else
-          hi = mid;
-      }
-      k32[i] = lo;
-    }
   }
 };
 
@@ -101,6 +87,58 @@ std::array<double, 4> ziggurat_normals(const core::Philox& rng, std::uint64_t a,
 
 namespace {
 
+// 1024 layers: 10 bits choose the layer, bit 10 the sign, bits 11-31 the 21-bit uniform m. With 4x
+// the layers of the 64-bit variant the rectangle test fails 0.43 % of the time instead of 1.5 %, which
+// matters because a failure costs ~40 ns (a scalar Philox call, often an exp) against ~1 ns.
+constexpr int layers32 = 1024;
+constexpr int layer_bits = 10, sign_bit = 1 << layer_bits, m_shift = layer_bits + 1;
+// r of the 1024-layer ziggurat: with v = r f(r) + the tail area, layers of area v from r upwards close
+// exactly at f(0) = 1 (solved by bisection; residual of the closing condition 4e-14).
+constexpr double tail_r32 = 4.038849846109505;
+// Layer widths in fixed point, X = ceil(x 2^28) < 2^31, so that a word's value is an exact integer
+// product: |z| = m X 2^-49 (m < 2^21, so m X < 2^52 converts to double exactly), and one 64-bit table
+// entry holds both the width and the rectangle threshold: SIMD kernels need one gather per word, not
+// two (the gathers were half of the kernel's time). Rounding the widths up keeps every rectangle
+// covering its layer; it enlarges a rectangle's area by less than 2^-28/x[i] relative (measured:
+// at most 1.2e-8, median 1.2e-9), which distorts the density by that much -- far below the value grid
+// of a 21-bit uniform (spacing 2^-21 = 5e-7 of the layer width), which the 32-bit words accept anyway.
+constexpr double width_unit = 0x1.0p-28, value_unit = 0x1.0p-49;  // 2^-49 = 2^-28 2^-21
+
+struct Tables32 {
+  double x[layers32 + 1];  // ideal layer edges: x[0] = base strip width, x[1] = r, decreasing to x[1024] = 0
+  double f[layers32 + 1];  // exp(-x^2/2) at the edges: the layers' vertical bounds (wedge test)
+  // entry[i] = K << 32 | X: X the fixed-point width of layer i; K the rectangle threshold, the first m
+  // with m X 2^-49 >= x[i+1] (the product is monotone in m), so the rectangle test is m < K exactly.
+  std::uint64_t entry[layers32];
+  Tables32() {
+    const double fr = std::exp(-0.5 * tail_r32 * tail_r32);
+    const double area = tail_r32 * fr + std::sqrt(0.5 * core::pi) * std::erfc(tail_r32 / std::sqrt(2.0));
+    x[0] = area / fr;
+    x[1] = tail_r32;
+    for (int i = 2; i < layers32; ++i)
+      x[i] = std::sqrt(-2.0 * std::log(std::min(1.0, area / x[i - 1] + std::exp(-0.5 * x[i - 1] * x[i - 1]))));
+    x[layers32] = 0.0;
+    for (int i = 0; i <= layers32; ++i) f[i] = std::exp(-0.5 * x[i] * x[i]);
+    for (int i = 0; i < layers32; ++i) {
+      const auto w = std::uint64_t(std::ceil(x[i] / width_unit));
+      std::uint64_t lo = 0, hi = std::uint64_t(1) << (32 - m_shift);  // the first failing m lies in [lo, hi]
+      while (lo < hi) {
+        const std::uint64_t mid = lo + (hi - lo) / 2;
+        if (double(mid * w) * value_unit < x[i + 1])
+          lo = mid + 1;
+        else
+          hi = mid;
+      }
+      entry[i] = (lo << 32) | w;
+    }
+  }
+};
+
+const Tables32& tables32() {
+  static const Tables32 t;
+  return t;
+}
+
 // A uniform from 53 bits of two words, in [0, 1) and (0, 1].
 inline std::uint64_t join53(std::uint32_t hi, std::uint32_t lo) {
   return (std::uint64_t(hi) << 21) | (lo >> 11);
@@ -112,37 +150,37 @@ inline double unit53_open(std::uint64_t m) {
   return (double(std::int64_t(m)) + 1.0) * 0x1.0p-53;
 }
 
-// The value of word w in its layer and whether it passes the rectangle test. The SIMD kernel does the
-// same operations (int -> double, * 2^-23, * x[i], sign) in the same order.
-inline bool fast32(const Tables& t, std::uint32_t w, double& z) {
-  const std::uint32_t i = w & 0xff;
-  const std::int32_t m = std::int32_t(w >> 9);
-  const double x = double(m) * 0x1.0p-23 * t.x[i];
-  // The sign by flipping bit 63 (a branch here would mispredict half the time).
+// The value of word w and whether it passes the rectangle test. The SIMD kernels do the same
+// operations: the integer product m X, its exact conversion to double, the scaling by 2^-49 and the
+// sign as bit 63.
+inline bool fast32(const Tables32& t, std::uint32_t w, double& z) {
+  const std::uint64_t e = t.entry[w & (layers32 - 1)];
+  const std::uint64_t m = w >> m_shift;
+  const double mag = double(std::int64_t(m * (e & 0xffffffffu))) * value_unit;
   std::uint64_t bits;
-  std::memcpy(&bits, &x, sizeof bits);
-  bits ^= std::uint64_t(w & 0x100) << 55;
+  std::memcpy(&bits, &mag, sizeof bits);
+  bits ^= std::uint64_t(w & sign_bit) << (63 - layer_bits);
   std::memcpy(&z, &bits, sizeof z);
-  return m < t.k32[i];
+  return m < (e >> 32);
 }
 
 // Normal k of counter (a, b) whose word w failed the rectangle test. Attempt s takes its wedge/tail
 // uniforms from counter (a, b + (8 s + 2 k) 2^52) and, if rejected again, its next word from
 // (a, b + (8 s + 2 k + 1) 2^52). (Slots repeat only after 511 consecutive rejections, probability
-// 0.012^511.)
+// 0.01^511.)
 double slow32(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b, int k, std::uint32_t w) {
-  const Tables& t = tables();
+  const Tables32& t = tables32();
   for (std::uint64_t attempt = 1;; ++attempt) {
     double z;
     if (fast32(t, w, z)) return z;  // (a retry word can be accepted at once)
-    const std::uint32_t i = w & 0xff;
+    const std::uint32_t i = w & (layers32 - 1);
     const double x = std::fabs(z);
     const std::uint64_t slot = 8 * attempt + 2 * std::uint64_t(k);
     const auto u = rng.bits(a, b + (slot << 52));
     if (i == 0) {  // the base strip beyond r: sample the tail exactly (Marsaglia 1964)
-      const double xx = -std::log(unit53_open(join53(u[0], u[1]))) / tail_r;
+      const double xx = -std::log(unit53_open(join53(u[0], u[1]))) / tail_r32;
       const double yy = -std::log(unit53_open(join53(u[2], u[3])));
-      if (2.0 * yy > xx * xx) return (w & 0x100) ? -(tail_r + xx) : tail_r + xx;
+      if (2.0 * yy > xx * xx) return (w & sign_bit) ? -(tail_r32 + xx) : tail_r32 + xx;
     } else if (t.f[i + 1] + unit53(join53(u[0], u[1])) * (t.f[i] - t.f[i + 1]) < std::exp(-0.5 * x * x)) {
       return z;
     }
@@ -151,7 +189,7 @@ double slow32(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b, int
 }
 
 inline void normals32(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b, double* z) {
-  const Tables& t = tables();
+  const Tables32& t = tables32();
   const auto w = rng.bits(a, b);
   for (int k = 0; k < 4; ++k)
     if (!fast32(t, w[k], z[k])) z[k] = slow32(rng, a, b, k, w[k]);
@@ -174,28 +212,34 @@ __attribute__((target("avx2"), always_inline)) inline void mulhilo8(__m256i m, _
 }
 
 // Normals of one word index for 8 counters: the values (two vectors of 4 lanes) and a bit mask of the
-// lanes that failed the rectangle test.
-__attribute__((target("avx2"), always_inline)) inline unsigned ziggurat8(const Tables& t, __m256i w, __m256d& z_lo,
+// lanes that failed the rectangle test (the operations of fast32, 4 lanes of 64 bits at a time).
+__attribute__((target("avx2"), always_inline)) inline __m256d value4(__m256i e, __m256i m64, __m256i sign64) {
+  // m X < 2^52: or-ing the exponent of 2^52 into its bits and subtracting 2^52 converts it exactly.
+  const __m256i p = _mm256_mul_epu32(m64, e);  // low 32 bits of each lane: m X
+  const __m256d mag = _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(p, _mm256_set1_epi64x(0x4330000000000000))),
+                                    _mm256_set1_pd(0x1.0p52));
+  return _mm256_xor_pd(_mm256_mul_pd(mag, _mm256_set1_pd(value_unit)), _mm256_castsi256_pd(sign64));
+}
+
+__attribute__((target("avx2"), always_inline)) inline unsigned ziggurat8(const Tables32& t, __m256i w, __m256d& z_lo,
                                                                          __m256d& z_hi) {
-  const __m256i layer = _mm256_and_si256(w, _mm256_set1_epi32(0xff));
-  const __m256i m = _mm256_srli_epi32(w, 9);
-  const __m256i accept = _mm256_cmpgt_epi32(
-      _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), t.k32, layer, _mm256_set1_epi32(-1), 4), m);
-  const __m256i sign = _mm256_slli_epi32(_mm256_and_si256(w, _mm256_set1_epi32(0x100)), 23);  // bit 31
-  const __m256d scale = _mm256_set1_pd(0x1.0p-23);
-  const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
-  const __m128i m_lo = _mm256_castsi256_si128(m), m_hi = _mm256_extracti128_si256(m, 1);
-  const __m128i l_lo = _mm256_castsi256_si128(layer), l_hi = _mm256_extracti128_si256(layer, 1);
-  // Sign bit 31 of each 32-bit lane -> bit 63 of each double.
-  const __m256i s_lo = _mm256_slli_epi64(_mm256_cvtepu32_epi64(_mm256_castsi256_si128(sign)), 32);
-  const __m256i s_hi = _mm256_slli_epi64(_mm256_cvtepu32_epi64(_mm256_extracti128_si256(sign, 1)), 32);
-  const __m256d x_lo = _mm256_mul_pd(_mm256_mul_pd(_mm256_cvtepi32_pd(m_lo), scale),
-                                     _mm256_mask_i32gather_pd(_mm256_setzero_pd(), t.x, l_lo, all, 8));
-  const __m256d x_hi = _mm256_mul_pd(_mm256_mul_pd(_mm256_cvtepi32_pd(m_hi), scale),
-                                     _mm256_mask_i32gather_pd(_mm256_setzero_pd(), t.x, l_hi, all, 8));
-  z_lo = _mm256_xor_pd(x_lo, _mm256_castsi256_pd(s_lo));
-  z_hi = _mm256_xor_pd(x_hi, _mm256_castsi256_pd(s_hi));
-  return ~unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(accept))) & 0xffu;
+  const __m256i layer = _mm256_and_si256(w, _mm256_set1_epi32(layers32 - 1));
+  const __m256i m = _mm256_srli_epi32(w, m_shift);
+  const __m256i sign = _mm256_slli_epi32(_mm256_and_si256(w, _mm256_set1_epi32(sign_bit)), 31 - layer_bits);
+  const auto* table = reinterpret_cast<const long long*>(t.entry);
+  const __m256i ones = _mm256_set1_epi64x(-1);
+  unsigned accept = 0;
+  for (int h = 0; h < 2; ++h) {
+    const __m128i l = h ? _mm256_extracti128_si256(layer, 1) : _mm256_castsi256_si128(layer);
+    const __m256i e = _mm256_mask_i32gather_epi64(_mm256_setzero_si256(), table, l, ones, 8);
+    const __m256i m64 = _mm256_cvtepu32_epi64(h ? _mm256_extracti128_si256(m, 1) : _mm256_castsi256_si128(m));
+    const __m256i s64 = _mm256_slli_epi64(
+        _mm256_cvtepu32_epi64(h ? _mm256_extracti128_si256(sign, 1) : _mm256_castsi256_si128(sign)), 32);
+    const __m256i pass = _mm256_cmpgt_epi64(_mm256_srli_epi64(e, 32), m64);
+    accept |= unsigned(_mm256_movemask_pd(_mm256_castsi256_pd(pass))) << (4 * h);
+    (h ? z_hi : z_lo) = value4(e, m64, s64);
+  }
+  return ~accept & 0xffu;
 }
 
 // out[4 j + k] for 4 counters from rows r_k (lane j = counter j): a 4 x 4 transpose.
@@ -211,9 +255,10 @@ __attribute__((target("avx2"), always_inline)) inline void store4x4(double* out,
 
 // Philox4x32-10 for 8 consecutive counters per iteration (the low counter word must not wrap inside
 // the block: the caller checks), then the ziggurat's fast path; the few failed words go to slow32.
+// A last, partial iteration computes 8 counters and keeps the first ones (the others are discarded).
 __attribute__((target("avx2"))) void block_avx2(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0,
                                                 std::size_t count, double* out) {
-  const Tables& t = tables();
+  const Tables32& t = tables32();
   const auto key = rng.key();
   const auto c0 = core::Philox4x32::counter(a, b0);
   const __m256i m0 = _mm256_set1_epi32(int(philox_m0)), m1 = _mm256_set1_epi32(int(philox_m1));
@@ -223,8 +268,10 @@ __attribute__((target("avx2"))) void block_avx2(const core::Philox4x32& rng, std
     k1[r] = _mm256_set1_epi32(int(key[1] + std::uint32_t(r) * philox_w1));
   }
   const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  const std::size_t full = count & ~std::size_t(7);
-  for (std::size_t c = 0; c < full; c += 8) {
+  alignas(32) double tail[32];  // the last, partial iteration: only its first count - c counters are kept
+  for (std::size_t c = 0; c < count; c += 8) {
+    const bool partial = c + 8 > count;
+    const unsigned valid = partial ? (1u << (count - c)) - 1 : 0xffu;
     __m256i x0 = _mm256_add_epi32(_mm256_set1_epi32(int(c0[0] + std::uint32_t(c))), iota);
     __m256i x1 = _mm256_set1_epi32(int(c0[1])), x2 = _mm256_set1_epi32(int(c0[2]));
     __m256i x3 = _mm256_set1_epi32(int(c0[3]));
@@ -239,13 +286,17 @@ __attribute__((target("avx2"))) void block_avx2(const core::Philox4x32& rng, std
     }
     __m256d z[4][2];
     unsigned rej[4];
-    rej[0] = ziggurat8(t, x0, z[0][0], z[0][1]);
-    rej[1] = ziggurat8(t, x1, z[1][0], z[1][1]);
-    rej[2] = ziggurat8(t, x2, z[2][0], z[2][1]);
-    rej[3] = ziggurat8(t, x3, z[3][0], z[3][1]);
-    double* o = out + 4 * c;
+    rej[0] = ziggurat8(t, x0, z[0][0], z[0][1]) & valid;
+    rej[1] = ziggurat8(t, x1, z[1][0], z[1][1]) & valid;
+    rej[2] = ziggurat8(t, x2, z[2][0], z[2][1]) & valid;
+    rej[3] = ziggurat8(t, x3, z[3][0], z[3][1]) & valid;
+    double* o = partial ? tail : out + 4 * c;
     store4x4(o, z[0][0], z[1][0], z[2][0], z[3][0]);
     store4x4(o + 16, z[0][1], z[1][1], z[2][1], z[3][1]);
+    if (partial) {
+      std::memcpy(out + 4 * c, tail, sizeof(double) * 4 * (count - c));
+      o = out + 4 * c;  // the rejected words below are all in the kept part
+    }
     if (rej[0] | rej[1] | rej[2] | rej[3]) {
       alignas(32) std::uint32_t w[4][8];
       _mm256_store_si256(reinterpret_cast<__m256i*>(w[0]), x0);
@@ -259,7 +310,6 @@ __attribute__((target("avx2"))) void block_avx2(const core::Philox4x32& rng, std
         }
     }
   }
-  block_generic(rng, a, b0 + full, count - full, out + 4 * full);
 }
 
 // The same for 16 counters per iteration with AVX-512F. The failed words are not handled inside the
@@ -278,21 +328,26 @@ SH_AVX512 __attribute__((always_inline)) inline void mulhilo16(__m512i m, __m512
 }
 
 // Values of 16 words (lanes 0-7 in z_lo, 8-15 in z_hi) and the mask of those that failed.
-SH_AVX512 __attribute__((always_inline)) inline __mmask16 ziggurat16(const Tables& t, __m512i w, __m512d& z_lo,
+SH_AVX512 __attribute__((always_inline)) inline __mmask16 ziggurat16(const Tables32& t, __m512i w, __m512d& z_lo,
                                                                      __m512d& z_hi) {
-  const __m512i layer = _mm512_and_si512(w, _mm512_set1_epi32(0xff));
-  const __m512i m = _mm512_srli_epi32(w, 9);
-  const __mmask16 accept = _mm512_cmpgt_epi32_mask(_mm512_i32gather_epi32(layer, t.k32, 4), m);
-  const __m512i sign = _mm512_slli_epi32(_mm512_and_si512(w, _mm512_set1_epi32(0x100)), 23);  // bit 31
-  const __m512d scale = _mm512_set1_pd(0x1.0p-23);
-  const __m256i m_lo = _mm512_castsi512_si256(m), m_hi = _mm512_extracti64x4_epi64(m, 1);
-  const __m256i l_lo = _mm512_castsi512_si256(layer), l_hi = _mm512_extracti64x4_epi64(layer, 1);
-  const __m512i s_lo = _mm512_slli_epi64(_mm512_cvtepu32_epi64(_mm512_castsi512_si256(sign)), 32);
-  const __m512i s_hi = _mm512_slli_epi64(_mm512_cvtepu32_epi64(_mm512_extracti64x4_epi64(sign, 1)), 32);
-  const __m512d x_lo = _mm512_mul_pd(_mm512_mul_pd(_mm512_cvtepi32_pd(m_lo), scale), _mm512_i32gather_pd(l_lo, t.x, 8));
-  const __m512d x_hi = _mm512_mul_pd(_mm512_mul_pd(_mm512_cvtepi32_pd(m_hi), scale), _mm512_i32gather_pd(l_hi, t.x, 8));
-  z_lo = _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(x_lo), s_lo));
-  z_hi = _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(x_hi), s_hi));
+  const __m512i layer = _mm512_and_si512(w, _mm512_set1_epi32(layers32 - 1));
+  const __m512i m = _mm512_srli_epi32(w, m_shift);
+  const __m512i sign = _mm512_slli_epi32(_mm512_and_si512(w, _mm512_set1_epi32(sign_bit)), 31 - layer_bits);
+  const auto* table = reinterpret_cast<const long long*>(t.entry);
+  unsigned accept = 0;
+  for (int h = 0; h < 2; ++h) {
+    const __m256i l = h ? _mm512_extracti64x4_epi64(layer, 1) : _mm512_castsi512_si256(layer);
+    const __m512i e = _mm512_i32gather_epi64(l, table, 8);
+    const __m512i m64 = _mm512_cvtepu32_epi64(h ? _mm512_extracti64x4_epi64(m, 1) : _mm512_castsi512_si256(m));
+    const __m512i s64 = _mm512_slli_epi64(
+        _mm512_cvtepu32_epi64(h ? _mm512_extracti64x4_epi64(sign, 1) : _mm512_castsi512_si256(sign)), 32);
+    accept |= unsigned(_mm512_cmpgt_epi64_mask(_mm512_srli_epi64(e, 32), m64)) << (8 * h);
+    const __m512i p = _mm512_mul_epu32(m64, e);  // m X < 2^52, converted exactly as in value4
+    const __m512d mag = _mm512_sub_pd(_mm512_castsi512_pd(_mm512_or_si512(p, _mm512_set1_epi64(0x4330000000000000))),
+                                      _mm512_set1_pd(0x1.0p52));
+    (h ? z_hi : z_lo) =
+        _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(_mm512_mul_pd(mag, _mm512_set1_pd(value_unit))), s64));
+  }
   return __mmask16(~accept);
 }
 
@@ -314,7 +369,7 @@ SH_AVX512 __attribute__((always_inline)) inline void store4x8(double* out, __m51
 
 SH_AVX512 void block_avx512(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0, std::size_t count,
                             double* out) {
-  const Tables& t = tables();
+  const Tables32& t = tables32();
   const auto key = rng.key();
   const auto c0 = core::Philox4x32::counter(a, b0);
   const __m512i m0 = _mm512_set1_epi32(int(philox_m0)), m1 = _mm512_set1_epi32(int(philox_m1));
@@ -338,8 +393,10 @@ SH_AVX512 void block_avx512(const core::Philox4x32& rng, std::uint64_t a, std::u
     }
     listed = 0;
   };
-  const std::size_t full = count & ~std::size_t(15);
-  for (std::size_t c = 0; c < full; c += 16) {
+  alignas(64) double tail[64];  // the last, partial iteration: only its first count - c counters are kept
+  for (std::size_t c = 0; c < count; c += 16) {
+    const bool partial = c + 16 > count;
+    const __mmask16 valid = partial ? __mmask16((1u << (count - c)) - 1) : __mmask16(0xffff);
     __m512i x0 = _mm512_add_epi32(_mm512_set1_epi32(int(c0[0] + std::uint32_t(c))), iota);
     __m512i x1 = _mm512_set1_epi32(int(c0[1])), x2 = _mm512_set1_epi32(int(c0[2]));
     __m512i x3 = _mm512_set1_epi32(int(c0[3]));
@@ -354,20 +411,22 @@ SH_AVX512 void block_avx512(const core::Philox4x32& rng, std::uint64_t a, std::u
     }
     const __m512i w[4] = {x0, x1, x2, x3};
     __m512d z[4][2];
-    double* o = out + 4 * c;
+    double* o = partial ? tail : out + 4 * c;
     const __m512i base = _mm512_add_epi32(pos4, _mm512_set1_epi32(int(4 * c)));
     for (int k = 0; k < 4; ++k) {
-      const __mmask16 rej = ziggurat16(t, w[k], z[k][0], z[k][1]);
-      _mm512_mask_compressstoreu_epi32(pos + listed, rej, _mm512_add_epi32(base, _mm512_set1_epi32(k)));
-      _mm512_mask_compressstoreu_epi32(word + listed, rej, w[k]);
+      const __mmask16 rej = ziggurat16(t, w[k], z[k][0], z[k][1]) & valid;
+      // Compress in registers, then a plain store (the memory form of vpcompressd is microcoded and
+      // slow on some CPUs); the arrays have 16 entries of slack for the full-width store.
+      _mm512_storeu_si512(pos + listed, _mm512_maskz_compress_epi32(rej, _mm512_add_epi32(base, _mm512_set1_epi32(k))));
+      _mm512_storeu_si512(word + listed, _mm512_maskz_compress_epi32(rej, w[k]));
       listed += std::size_t(__builtin_popcount(unsigned(rej)));
     }
     store4x8(o, z[0][0], z[1][0], z[2][0], z[3][0]);
     store4x8(o + 32, z[0][1], z[1][1], z[2][1], z[3][1]);
+    if (partial) std::memcpy(out + 4 * c, tail, sizeof(double) * 4 * (count - c));
     if (listed > list_cap) finish();  // (the list is finished after the block's values are stored)
   }
   finish();
-  block_generic(rng, a, b0 + full, count - full, out + 4 * full);
 }
 #undef SH_AVX512
 #pragma GCC diagnostic pop

@@ -52,4 +52,17 @@ void draw_column_noise(const core::Philox4x32& rng, std::uint64_t step, int nx, 
   if (hermitian) make_hermitian(ny, xi);
 }
 
+void draw_columns_noise(const core::Philox4x32& rng, std::uint64_t step, int nx, int ny, int m0, int cols, Complex* xi,
+                        Isa isa) {
+  // Counter m ny/2 + j gives modes 2j, 2j + 1 of column m, so column m0 + c starts at xi + c ny. A
+  // Hermitian column is drawn in full here; make_hermitian overwrites its n > ny/2 half, so the values
+  // equal draw_column_noise's.
+  const std::uint64_t b0 = std::uint64_t(m0) * std::uint64_t(ny) / 2;
+  ziggurat_normals(rng, step, b0, std::size_t(cols) * std::size_t(ny / 2), reinterpret_cast<double*>(xi), isa);
+  for (int c = 0; c < cols; ++c) {
+    const int m = m0 + c;
+    if (m == 0 || 2 * m == nx) make_hermitian(ny, xi + std::size_t(c) * std::size_t(ny));
+  }
+}
+
 }  // namespace sh

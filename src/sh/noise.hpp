@@ -31,5 +31,9 @@ std::string noise_generator_name(NoiseGenerator g);
 void draw_column_noise(const core::Philox& rng, std::uint64_t step, int nx, int ny, int m, Complex* xi);
 void draw_column_noise(const core::Philox4x32& rng, std::uint64_t step, int nx, int ny, int m, Complex* xi,
                        Isa isa = best_isa());
+// The same for the `cols` consecutive columns m0 .. m0 + cols - 1: column m0 + c in xi[c ny .. c ny + ny).
+// Their counters are consecutive, so this is one block of the SIMD kernel (no per-column overhead).
+void draw_columns_noise(const core::Philox4x32& rng, std::uint64_t step, int nx, int ny, int m0, int cols, Complex* xi,
+                        Isa isa = best_isa());
 
 }  // namespace sh

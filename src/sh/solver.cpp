@@ -5,6 +5,10 @@
 #include <cstdlib>
 #include <utility>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include "core/error.hpp"
 #include "sh/noise.hpp"
 #include "sh/ordered_sum.hpp"
@@ -19,6 +23,7 @@ Solver::Solver(MPI_Comm comm, const SolverSettings& s)
       m_noise_rng32(s.seed, core::Stream::sh_noise) {
   if (!(s.dt > 0)) throw core::Error("SH time step must be positive");
   if (!(s.noise >= 0)) throw core::Error("SH noise strength F must be >= 0");
+  if (!isa_available(s.isa)) throw core::Error("SH kernels: this CPU has no " + isa_name(s.isa));
   const Grid& g = m_set.grid;
   m_psi = m_fft.make_spectrum();
   m_nl = m_fft.make_spectrum();
@@ -29,7 +34,8 @@ Solver::Solver(MPI_Comm comm, const SolverSettings& s)
   m_q = AlignedBuffer<double>(size);
   m_qp = AlignedBuffer<double>(size);
   m_sd = AlignedBuffer<double>(size);
-  m_xi.assign(std::size_t(g.ny), Complex(0, 0));
+  const std::size_t chunk = std::max<std::size_t>(1, 2048 / std::size_t(g.ny));  // columns per noise draw
+  m_xi.assign(chunk * std::size_t(g.ny), Complex(0, 0));
   m_noisy = s.noise > 0;
   // Noise variance per unit time of one mode of the unnormalised DFT (physics.md §C.4).
   const double noise_rate = 2.0 * s.noise * double(g.points()) / (g.dx() * g.dy());
@@ -97,24 +103,108 @@ void Solver::nonlinear(Complex* out) {
 
 namespace {
 
-// psi <- e psi + q N (+ q' N_prev) (+ sd xi) for the modes of one column: the common cases get
-// branch-free loops (Prev, Noise fixed) that the compiler vectorises; psi is read and written once.
+// One column's update psi <- e psi + q N (+ q' N_prev) (+ sd xi); psi is read and written once.
+// Prev and Noise are fixed per instantiation, so the loops have no branches. Every kernel does, per
+// real and imaginary part, the same IEEE operations in the same order ((e psi + q N) + q' N_prev) +
+// sd xi (no FMA: -ffp-contract=off), so all give the same bits (tested).
+struct ColumnArgs {
+  int ny;
+  Complex* psi;
+  const Complex *nl, *nlp, *xi;
+  const double *e, *q, *qp, *sd;
+};
+
 template <bool Prev, bool Noise>
-void update_column(int ny, Complex* psi, const Complex* nl, const Complex* nlp, const double* e, const double* q,
-                   const double* qp, const double* sd, const Complex* xi) {
-  for (int n = 0; n < ny; ++n) {
-    double re = e[n] * psi[n].real() + q[n] * nl[n].real();
-    double im = e[n] * psi[n].imag() + q[n] * nl[n].imag();
+void update_generic(const ColumnArgs& c, int n0) {
+  for (int n = n0; n < c.ny; ++n) {
+    double re = c.e[n] * c.psi[n].real() + c.q[n] * c.nl[n].real();
+    double im = c.e[n] * c.psi[n].imag() + c.q[n] * c.nl[n].imag();
     if constexpr (Prev) {
-      re += qp[n] * nlp[n].real();
-      im += qp[n] * nlp[n].imag();
+      re += c.qp[n] * c.nlp[n].real();
+      im += c.qp[n] * c.nlp[n].imag();
     }
     if constexpr (Noise) {
-      re += sd[n] * xi[n].real();
-      im += sd[n] * xi[n].imag();
+      re += c.sd[n] * c.xi[n].real();
+      im += c.sd[n] * c.xi[n].imag();
     }
-    psi[n] = Complex(re, im);
+    c.psi[n] = Complex(re, im);
   }
+}
+
+#if defined(__x86_64__)
+// GCC 12 warns falsely about the _mm512_undefined_*() placeholders inside its own AVX-512 intrinsics
+// (GCC bug 105593); nothing here reads an uninitialised value.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// (x[n], x[n], x[n+1], x[n+1], ..., x[n+3], x[n+3]): coefficients onto their modes' (re, im).
+__attribute__((target("avx512f"), always_inline)) inline __m512d coef8(const double* x, int n) {
+  return _mm512_permutexvar_pd(_mm512_setr_epi64(0, 0, 1, 1, 2, 2, 3, 3),
+                               _mm512_castpd256_pd512(_mm256_loadu_pd(x + n)));
+}
+
+// 4 modes (8 doubles) per iteration.
+template <bool Prev, bool Noise>
+__attribute__((target("avx512f"))) void update_avx512(const ColumnArgs& c) {
+  auto coef = coef8;
+  double* psi = reinterpret_cast<double*>(c.psi);
+  const double* nl = reinterpret_cast<const double*>(c.nl);
+  const double* nlp = reinterpret_cast<const double*>(c.nlp);
+  const double* xi = reinterpret_cast<const double*>(c.xi);
+  int n = 0;
+  for (; n + 4 <= c.ny; n += 4) {
+    __m512d r = _mm512_add_pd(_mm512_mul_pd(coef(c.e, n), _mm512_loadu_pd(psi + 2 * n)),
+                              _mm512_mul_pd(coef(c.q, n), _mm512_loadu_pd(nl + 2 * n)));
+    if constexpr (Prev) r = _mm512_add_pd(r, _mm512_mul_pd(coef(c.qp, n), _mm512_loadu_pd(nlp + 2 * n)));
+    if constexpr (Noise) r = _mm512_add_pd(r, _mm512_mul_pd(coef(c.sd, n), _mm512_loadu_pd(xi + 2 * n)));
+    _mm512_storeu_pd(psi + 2 * n, r);
+  }
+  update_generic<Prev, Noise>(c, n);
+}
+#pragma GCC diagnostic pop
+
+template <bool Prev, bool Noise>
+__attribute__((target("avx2"), always_inline)) inline void update2_avx2(double* psi, const double* nl,
+                                                                        const double* nlp, const double* xi, __m256d e,
+                                                                        __m256d q, __m256d qp, __m256d sd) {
+  __m256d r = _mm256_add_pd(_mm256_mul_pd(e, _mm256_loadu_pd(psi)), _mm256_mul_pd(q, _mm256_loadu_pd(nl)));
+  if constexpr (Prev) r = _mm256_add_pd(r, _mm256_mul_pd(qp, _mm256_loadu_pd(nlp)));
+  if constexpr (Noise) r = _mm256_add_pd(r, _mm256_mul_pd(sd, _mm256_loadu_pd(xi)));
+  _mm256_storeu_pd(psi, r);
+}
+
+// 4 modes per iteration as two vectors of 2 modes.
+template <bool Prev, bool Noise>
+__attribute__((target("avx2"))) void update_avx2(const ColumnArgs& c) {
+  double* psi = reinterpret_cast<double*>(c.psi);
+  const double* nl = reinterpret_cast<const double*>(c.nl);
+  const double* nlp = reinterpret_cast<const double*>(c.nlp);
+  const double* xi = reinterpret_cast<const double*>(c.xi);
+  int n = 0;
+  for (; n + 4 <= c.ny; n += 4) {
+    const __m256d e = _mm256_loadu_pd(c.e + n), q = _mm256_loadu_pd(c.q + n);
+    __m256d qp = _mm256_setzero_pd(), sd = _mm256_setzero_pd();
+    if constexpr (Prev) qp = _mm256_loadu_pd(c.qp + n);
+    if constexpr (Noise) sd = _mm256_loadu_pd(c.sd + n);
+    // Modes n, n + 1 (coefficients (x0, x0, x1, x1)), then n + 2, n + 3 ((x2, x2, x3, x3)).
+    update2_avx2<Prev, Noise>(psi + 2 * n, nl + 2 * n, nlp + 2 * n, xi + 2 * n, _mm256_permute4x64_pd(e, 0x50),
+                              _mm256_permute4x64_pd(q, 0x50), _mm256_permute4x64_pd(qp, 0x50),
+                              _mm256_permute4x64_pd(sd, 0x50));
+    update2_avx2<Prev, Noise>(psi + 2 * n + 4, nl + 2 * n + 4, nlp + 2 * n + 4, xi + 2 * n + 4,
+                              _mm256_permute4x64_pd(e, 0xfa), _mm256_permute4x64_pd(q, 0xfa),
+                              _mm256_permute4x64_pd(qp, 0xfa), _mm256_permute4x64_pd(sd, 0xfa));
+  }
+  update_generic<Prev, Noise>(c, n);
+}
+#endif
+
+template <bool Prev, bool Noise>
+void update_column(Isa isa, const ColumnArgs& c) {
+#if defined(__x86_64__)
+  if (isa == Isa::avx512) return update_avx512<Prev, Noise>(c);
+  if (isa == Isa::avx2) return update_avx2<Prev, Noise>(c);
+#endif
+  (void)isa;
+  update_generic<Prev, Noise>(c, 0);
 }
 
 }  // namespace
@@ -127,16 +217,22 @@ void Solver::step() {
   const std::size_t stride = m_fft.spec_stride();
   const int nx = m_set.grid.nx, ny = m_set.grid.ny;
   const bool philox32 = m_set.noise_generator == NoiseGenerator::philox4x32;
-  const Isa isa = best_isa();
+  const Isa isa = m_set.isa;
   // etd2 has no N^{n-1} on its first step: that step is etd1 (q = dt phi1(L dt)).
   std::vector<double> q_first;
+  // The noise is drawn for a chunk of columns at a time (m_xi, at most ~32 KB, so it stays in cache
+  // until the update reads it).
+  const int chunk = int(m_xi.size()) / ny;
   for (int ml = 0; ml < m_fft.cols(); ++ml) {
     const int m = m_fft.col_start() + ml;
-    if (m_noisy) {
+    const Complex* xi = m_xi.data() + std::size_t(ml % chunk) * std::size_t(ny);
+    if (m_noisy && ml % chunk == 0) {
+      const int cols = std::min(chunk, m_fft.cols() - ml);
       if (philox32)
-        draw_column_noise(m_noise_rng32, std::uint64_t(m_step), nx, ny, m, m_xi.data(), isa);
+        draw_columns_noise(m_noise_rng32, std::uint64_t(m_step), nx, ny, m, cols, m_xi.data(), isa);
       else
-        draw_column_noise(m_noise_rng, std::uint64_t(m_step), nx, ny, m, m_xi.data());
+        for (int c = 0; c < cols; ++c)
+          draw_column_noise(m_noise_rng, std::uint64_t(m_step), nx, ny, m + c, m_xi.data() + std::size_t(c) * ny);
     }
     const std::size_t base = std::size_t(ml) * stride;
     Complex* psi = m_psi.data() + base;
@@ -149,17 +245,17 @@ void Solver::step() {
       for (int n = 0; n < ny; ++n) q_first[n] = e[n] == 0 ? 0.0 : m_set.dt * phi1(m_rate[base + n] * m_set.dt);
       q = q_first.data();
     }
-    const Complex* xi = m_xi.data();
+    const ColumnArgs args{ny, psi, nl, nlp, xi, e, q, qp, sd};
     if (use_prev) {
       if (m_noisy)
-        update_column<true, true>(ny, psi, nl, nlp, e, q, qp, sd, xi);
+        update_column<true, true>(isa, args);
       else
-        update_column<true, false>(ny, psi, nl, nlp, e, q, qp, sd, xi);
+        update_column<true, false>(isa, args);
     } else {
       if (m_noisy)
-        update_column<false, true>(ny, psi, nl, nlp, e, q, qp, sd, xi);
+        update_column<false, true>(isa, args);
       else
-        update_column<false, false>(ny, psi, nl, nlp, e, q, qp, sd, xi);
+        update_column<false, false>(isa, args);
     }
   }
   if (etd2) {

@@ -32,6 +32,7 @@ struct SolverSettings {
   bool dealias = false;  // 2/3 rule on the cubic term (a check; the paper's scheme has none)
   std::uint64_t seed = 1;
   NoiseGenerator noise_generator = NoiseGenerator::philox4x32;  // word source of the noise (sh/noise.hpp)
+  Isa isa = best_isa();  // SIMD kernels of the noise and the update (all give the same bits; tests set it)
 };
 
 class Solver {

@@ -352,6 +352,75 @@ TEST(ShNoise, BlockKernelsEqualTheScalarReferenceBitForBit) {
   std::printf("%d kernels tested; solver uses %s\n", tested, sh::isa_name(sh::best_isa()).c_str());
 }
 
+TEST(ShNoise, ManyColumnsAtOnceEqualColumnByColumn) {
+  // draw_columns_noise (one block for consecutive columns, as the solver draws) gives exactly the
+  // columns of draw_column_noise, including the Hermitian kx = 0 and nx/2 columns, on every kernel.
+  const core::Philox4x32 rng(4, core::Stream::sh_noise);
+  struct Range {
+    int nx, ny, m0, cols;
+  };
+  const Range ranges[] = {{42, 42, 0, 22}, {42, 42, 5, 3}, {12, 10, 0, 7}, {24, 18, 7, 6}, {8, 4, 0, 5}};
+  for (const sh::Isa isa : {sh::Isa::generic, sh::Isa::avx2, sh::Isa::avx512}) {
+    if (!sh::isa_available(isa)) continue;
+    for (const Range& r : ranges) {
+      std::vector<Complex> all(std::size_t(r.cols) * r.ny), one(r.ny);
+      sh::draw_columns_noise(rng, 9, r.nx, r.ny, r.m0, r.cols, all.data(), isa);
+      for (int c = 0; c < r.cols; ++c) {
+        sh::draw_column_noise(rng, 9, r.nx, r.ny, r.m0 + c, one.data(), sh::Isa::generic);
+        EXPECT_EQ(std::memcmp(one.data(), all.data() + std::size_t(c) * r.ny, sizeof(Complex) * r.ny), 0)
+            << sh::isa_name(isa) << " " << r.nx << "x" << r.ny << " column " << r.m0 + c;
+      }
+    }
+  }
+}
+
+TEST(ShNoise, SolverGivesTheSameBitsWithEveryKernel) {
+  // The whole noisy step (noise kernel and update kernel) with each instruction set this CPU has:
+  // every scheme, de-aliasing, both generators, a column length that is not a multiple of 4 (42) and
+  // one that is (24 x 16).
+  struct Case {
+    sh::Scheme scheme;
+    bool dealias;
+    sh::NoiseGenerator gen;
+    sh::Grid grid;
+  };
+  const Case cases[] = {{Scheme::etd1, false, sh::NoiseGenerator::philox4x32, shtest::two_wavelengths()},
+                        {Scheme::etd2, false, sh::NoiseGenerator::philox4x32, shtest::two_wavelengths()},
+                        {Scheme::semi_implicit, false, sh::NoiseGenerator::philox4x32, shtest::two_wavelengths()},
+                        {Scheme::etd1, true, sh::NoiseGenerator::philox4x32, shtest::grid(24, 16, 8.0, 6.0)},
+                        {Scheme::etd2, false, sh::NoiseGenerator::philox4x64, shtest::grid(24, 16, 8.0, 6.0)}};
+  for (const Case& c : cases) {
+    auto set = shtest::settings(c.grid, 0.15, 1.2e-2, 0.5, c.scheme, 9);
+    set.dealias = c.dealias;
+    set.noise_generator = c.gen;
+    std::vector<Complex> ref;
+    for (const sh::Isa isa : {sh::Isa::generic, sh::Isa::avx2, sh::Isa::avx512}) {
+      if (!sh::isa_available(isa)) continue;
+      set.isa = isa;
+      sh::Solver s(MPI_COMM_WORLD, set);
+      s.set_random(0.1);
+      s.run(40);
+      const std::size_t n = std::size_t(s.fft().cols()) * s.fft().spec_stride();
+      std::vector<Complex> got(s.spectrum(), s.spectrum() + n);
+      if (ref.empty()) {
+        ref = got;
+        double norm = 0;
+        for (const Complex& z : got) norm += std::norm(z);
+        EXPECT_GT(norm, 0.0);
+      } else {
+        EXPECT_EQ(std::memcmp(ref.data(), got.data(), sizeof(Complex) * n), 0)
+            << sh::scheme_name(c.scheme) << " " << sh::noise_generator_name(c.gen) << " " << sh::isa_name(isa);
+      }
+    }
+  }
+  sh::SolverSettings bad = shtest::settings(shtest::two_wavelengths(), 0.1, 1e-2, 0.5, Scheme::etd1, 1);
+  for (const sh::Isa isa : {sh::Isa::avx2, sh::Isa::avx512})
+    if (!sh::isa_available(isa)) {
+      bad.isa = isa;
+      EXPECT_THROW(sh::Solver(MPI_COMM_WORLD, bad), core::Error);
+    }
+}
+
 TEST(ShNoise, Philox4x32NormalsAreStandardNormal) {
   // The default generator (32 bits per normal), 10^7 draws through the block kernel the solver uses:
   // moments up to the 6th, histogram, the tails beyond r, 4 and 4.5 on each side (expected 1.3e3,
