@@ -56,7 +56,7 @@ CONT_INLINE double right(const double* w, std::ptrdiff_t L, std::ptrdiff_t R, st
 
 enum class Inviscid { central, central_dissipation, rusanov, muscl };
 
-// The per-cell work arrays (ghosted layout), read only by the face loops.
+// The per-cell work arrays (a window of z planes in the ghosted layout), read only by the face loops.
 struct Work {
   const double *n, *ux, *uy, *uz, *T, *p, *E, *mu, *lam, *kap, *gam, *c;
 };
@@ -75,8 +75,8 @@ struct FaceArgs {
   double e_wall = 0;
 };
 
-// Face fluxes of direction D for the faces whose upper cell has ghosted index R0 + t, t < len,
-// written at slab-relative index f0 + t.
+// Face fluxes of direction D for the faces whose upper cell has index R0 + t, t < len, in the work
+// window (the ghosted layout, offset to the window's first plane), written at slab-relative index f0 + t.
 template <int D, Inviscid I, Limiter Lim, bool Wall>
 CONT_INLINE void face_run(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f0, std::ptrdiff_t len) {
   constexpr int E1 = (D + 1) % 3, E2 = (D + 2) % 3;
@@ -248,7 +248,7 @@ CONT_INLINE void prim_run(const PrimArgs& a, std::ptrdiff_t begin, std::ptrdiff_
   }
 }
 
-// -div F + S for the cells with ghosted indices g0 + t, t < len (a slab's flat range: lanes in ghost
+// -div F + S for the cells with window indices g0 + t, t < len (a slab's flat range: lanes in ghost
 // columns are computed and never used), written at slab-relative index f0 + t of the R arrays; the
 // owned rows are then interleaved into the output by interleave_run.
 struct SumArgs {
@@ -256,7 +256,7 @@ struct SumArgs {
   double* R[ndof];       // slab results, slab-relative index
   std::ptrdiff_t sf[3];  // plus-face offset per direction (the ghosted strides)
   double id[3];
-  const double* rho;  // raw n and n u_z (ghosted layout)
+  const double* rho;  // raw n and n u_z (work window)
   const double* mz;
   const double* gam;
   double g_eff;
@@ -464,14 +464,11 @@ void RhsKernel::set_variant(RhsVariant v) {
   m_variant = v;
 }
 
-// Sizes the work arrays; the values are computed plane by plane inside fluxes(), just before the
-// slab that first reads them, so that they are still in cache when the face loops read them.
-void RhsKernel::primitives(const Box& box, const double* /*u*/) {
-  const std::size_t n = box.ghost_cells();
-  for (auto* v : {&m_n, &m_ux, &m_uy, &m_uz, &m_T, &m_p, &m_E, &m_mu, &m_lam, &m_kap, &m_gam, &m_rho, &m_mz})
-    v->resize(n);
-  if (m_model.flux != FluxScheme::central) m_c.resize(n);
-}
+// The work arrays hold a window of P + 4 z planes (a slab and the two planes on either side that its
+// stencils read), filled plane by plane inside fluxes() just before the slab that first reads them and
+// shifted down as the slabs advance, so that they stay in cache (the per-cell values do not depend on
+// where they are computed).
+void RhsKernel::primitives(const Box&, const double*) {}
 
 void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs) {
   const bool act[3] = {b.active(0), b.active(1), b.active(2)};
@@ -481,37 +478,53 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
   const int kbeg = b.start[2], kend = b.start[2] + b.size[2], nzg = b.global[2];
   auto gidx = [&](int i, int j, int k) { return std::ptrdiff_t(b.ghost_index(i, j, k)); };
 
-  // Primitives of ghosted planes [0, done) are computed; prims_upto(k) extends that to global plane k.
-  const bool need_c = m_model.flux != FluxScheme::central;
-  const PrimArgs pa{u,
-                    m_n.data(),
-                    m_ux.data(),
-                    m_uy.data(),
-                    m_uz.data(),
-                    m_T.data(),
-                    m_p.data(),
-                    m_E.data(),
-                    m_mu.data(),
-                    m_lam.data(),
-                    m_kap.data(),
-                    m_gam.data(),
-                    need_c ? m_c.data() : nullptr,
-                    m_rho.data(),
-                    m_mz.data(),
-                    &m_model,
-                    &m_closures};
-  const PrimFn prim = pick_prim(m_variant, need_c);
-  int done = 0;
-  auto prims_upto = [&](int k) {
-    const int p1 = std::min(b.ghost_size[2], k - b.ghost_start[2] + 1);
-    if (p1 <= done) return;
-    prim(pa, std::ptrdiff_t(done) * b.stride(2), std::ptrdiff_t(p1 - done) * b.stride(2));
-    done = p1;
-  };
-
   // Slab height: about 1000 owned cells per slab (a 21 x 21 plane: 2 planes; the column: all of it),
   // so the loops are long and the slab's fluxes stay in cache until they are differenced.
   const int P = std::clamp(1024 / std::max(1, n0 * n1), 1, b.size[2]);
+
+  // The window of work planes: global planes [win_lo, win_hi] are computed, plane p at slot p - win_lo.
+  const bool need_c = m_model.flux != FluxScheme::central;
+  const std::size_t wcells = std::size_t(plane) * std::size_t(P + 4);
+  std::vector<std::vector<double>*> work = {&m_n,  &m_ux,  &m_uy,  &m_uz,  &m_T,   &m_p, &m_E,
+                                            &m_mu, &m_lam, &m_kap, &m_gam, &m_rho, &m_mz};
+  if (need_c) work.push_back(&m_c);
+  for (auto* v : work) v->resize(wcells);
+  const PrimFn prim = pick_prim(m_variant, need_c);
+  const int gz0 = b.ghost_start[2], gz1 = b.ghost_start[2] + b.ghost_size[2] - 1;  // ghosted planes
+  int win_lo = gz0, win_hi = gz0 - 1;
+  auto plane_start = [&](int k) { return gidx(b.ghost_start[0], b.ghost_start[1], k); };
+  // Moves the window to start at global plane lo and computes the planes up to hi.
+  auto window = [&](int lo, int hi) {
+    const int keep_lo = std::max(lo, win_lo);
+    if (keep_lo <= win_hi && lo > win_lo)
+      for (auto* v : work)
+        std::memmove(v->data(), v->data() + std::size_t(keep_lo - win_lo) * plane,
+                     sizeof(double) * std::size_t(win_hi - keep_lo + 1) * plane);
+    if (win_hi < lo) win_hi = lo - 1;
+    win_lo = lo;
+    if (hi <= win_hi) return;
+    const std::ptrdiff_t slot = std::ptrdiff_t(win_hi + 1 - lo) * plane;
+    auto at = [&](std::vector<double>& v) { return v.data() + slot; };
+    const PrimArgs pa{u + ndof * plane_start(win_hi + 1),
+                      at(m_n),
+                      at(m_ux),
+                      at(m_uy),
+                      at(m_uz),
+                      at(m_T),
+                      at(m_p),
+                      at(m_E),
+                      at(m_mu),
+                      at(m_lam),
+                      at(m_kap),
+                      at(m_gam),
+                      need_c ? at(m_c) : nullptr,
+                      at(m_rho),
+                      at(m_mz),
+                      &m_model,
+                      &m_closures};
+    prim(pa, 0, std::ptrdiff_t(hi - win_hi) * plane);
+    win_hi = hi;
+  };
   for (int d = 0; d < 3; ++d)
     for (int c = 0; c < ndof; ++c)
       if (act[d]) m_flux[d][c].resize(std::size_t(plane) * (P + (d == 2 ? 1 : 0)));
@@ -565,8 +578,9 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
 
   for (int k0 = kbeg; k0 < kend; k0 += P) {
     const int k1 = std::min(k0 + P, kend);
-    prims_upto(k1 + 1);  // the slab's faces read planes k0 - 2 .. k1 + 1
-    const std::ptrdiff_t base = gidx(b.ghost_start[0], b.ghost_start[1], k0);
+    window(std::max(k0 - 2, gz0), std::min(k1 + 1, gz1));  // the slab's faces read planes k0 - 2 .. k1 + 1
+    const std::ptrdiff_t base = plane_start(k0);           // flux buffers: slab-relative index
+    const std::ptrdiff_t wb = plane_start(win_lo);         // work arrays: window-relative index
     // z faces of planes kf0..k1 (the face below plane k has upper cell in plane k); the slab's bottom
     // faces are the previous slab's top faces, moved to the front of the buffer.
     int kf0 = k0;
@@ -579,7 +593,7 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
     auto zfaces = [&](int ka, int kb, FaceFn fn) {  // face planes ka..kb inclusive
       if (ka > kb) return;
       const std::ptrdiff_t R0 = gidx(s0, s1, ka), R1 = gidx(s0 + n0 - 1, s1 + n1 - 1, kb) + 1;
-      fn(fa[2], R0, R0 - base, R1 - R0);
+      fn(fa[2], R0 - wb, R0 - base, R1 - R0);
     };
     int ka = kf0, kb = k1;
     if (ka == 0 && bottom_loss) {
@@ -600,16 +614,16 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
     }
     if (act[0]) {
       const std::ptrdiff_t R0 = gidx(s0, s1, k0), R1 = gidx(s0 + n0, s1 + n1 - 1, k1 - 1) + 1;
-      face[0](fa[0], R0, R0 - base, R1 - R0);
+      face[0](fa[0], R0 - wb, R0 - base, R1 - R0);
     }
     if (act[1]) {
       const std::ptrdiff_t R0 = gidx(s0, s1, k0), R1 = gidx(s0 + n0 - 1, s1 + n1, k1 - 1) + 1;
-      face[1](fa[1], R0, R0 - base, R1 - R0);
+      face[1](fa[1], R0 - wb, R0 - base, R1 - R0);
     }
     // Differences of the slab's fluxes over its flat range, then its owned rows into the output.
     {
       const std::ptrdiff_t G0 = gidx(s0, s1, k0), G1 = gidx(s0 + n0 - 1, s1 + n1 - 1, k1 - 1) + 1;
-      sum(sa, G0, G0 - base, G1 - G0);
+      sum(sa, G0 - wb, G0 - base, G1 - G0);
     }
     if (one_run) {
       const std::ptrdiff_t g = gidx(s0, s1, k0);

@@ -18,11 +18,12 @@
 // on any number of ranks.
 //
 // Implementation (docs/continuum.md, "RHS kernel"): the per-cell closures are evaluated once per cell
-// and stage into structure-of-arrays work arrays; the face fluxes of each direction are computed by
-// branch-free loops over contiguous runs of the ghosted layout (one template instance per scheme, the
+// and stage into structure-of-arrays work arrays holding a window of z planes (the current slab and
+// the two planes on either side), filled just before use so they stay in cache; the face fluxes of each direction are
+// computed by branch-free loops over contiguous runs of the ghosted layout (one template instance per scheme, the
 // scheme's branches outside the loop), slab by slab in z (x and y fluxes per slab, z fluxes in a
-// rolling two-plane buffer), and the flux differences are taken while the slab's fluxes are in cache.
-// Every value is computed with the same operations in the same order as the face-by-face reference
+// buffer whose top plane becomes the next slab's bottom), and the flux differences are taken while the slab's fluxes
+// are in cache. Every value is computed with the same operations in the same order as the face-by-face reference
 // (rhs_reference.hpp), so the result is the same to the bit; the loops vectorise, and on processors
 // with AVX2 / AVX-512 the same loops run in clones compiled for them (IEEE operations give the same
 // bits at any vector width; -ffp-contract=off forbids fused multiply-adds).
@@ -66,7 +67,7 @@ class RhsKernel {
   Closures m_closures;
   RhsVariant m_variant = RhsVariant::portable;
   ReferenceRhsKernel m_reference;
-  // Workspace over the ghosted block (structure of arrays): primitives and capped coefficients.
+  // Workspace (structure of arrays): primitives and capped coefficients of a window of z planes.
   std::vector<double> m_n, m_ux, m_uy, m_uz, m_T, m_p, m_E, m_mu, m_lam, m_kap, m_gam, m_c;
   std::vector<double> m_rho, m_mz;  // raw n and n u_z (the gravity source)
   // Face fluxes of one slab, ndof arrays per direction, indexed by the ghosted index of the face's
