@@ -1,6 +1,7 @@
 #include "continuum/boundary.hpp"
 
 #include <algorithm>
+#include <cstring>
 
 namespace continuum {
 
@@ -45,6 +46,27 @@ void fill_wall_ghosts(const Box& box, const ModelParams& model, double* u) {
         for (int i = i0; i < i1; ++i)
           mirror(u + ndof * box.ghost_index(i, j, nz - 1 - l), u + ndof * box.ghost_index(i, j, nz + l), model.top,
                  model);
+}
+
+void serial_ghost_exchange(const Box& b, const ModelParams& model, const double* u, double* ug) {
+  const int n0 = b.global[0], n1 = b.global[1], n2 = b.global[2];
+  auto wrap = [](int i, int n) { return ((i % n) + n) % n; };
+  const int i0 = b.ghost_start[0], ni = b.ghost_size[0];
+  for (int k = b.ghost_start[2]; k < b.ghost_start[2] + b.ghost_size[2]; ++k) {
+    if (model.walls && (k < 0 || k >= n2)) continue;  // wall ghosts: fill_wall_ghosts
+    const int kk = wrap(k, n2);
+    for (int j = b.ghost_start[1]; j < b.ghost_start[1] + b.ghost_size[1]; ++j) {
+      const int jj = wrap(j, n1);
+      double* dst = ug + ndof * b.ghost_index(i0, j, k);
+      // The row in up to three contiguous pieces: ghosts below 0, the owned row, ghosts beyond n0.
+      for (int t = 0; t < ni;) {
+        const int i = i0 + t, ii = wrap(i, n0);
+        const int run = std::min(ni - t, n0 - ii);
+        std::memcpy(dst + ndof * t, u + ndof * b.owned_index(ii, jj, kk), sizeof(double) * ndof * run);
+        t += run;
+      }
+    }
+  }
 }
 
 }  // namespace continuum

@@ -17,4 +17,10 @@ namespace continuum {
 // rank touches. No-op when model.walls is false (periodic z).
 void fill_wall_ghosts(const Box& box, const ModelParams& model, double* u_ghosted);
 
+// The ghost exchange of a single-rank block (the whole grid owned): copies the owned values
+// `u_owned` (owned layout) into `u_ghosted` and fills the ghost cells with their periodic images in x
+// and y, and in z unless model.walls (the wall layers are left alone: fill_wall_ghosts writes them).
+// The same values as DMGlobalToLocal on one rank, without its general scatter (test: Kernel.*).
+void serial_ghost_exchange(const Box& box, const ModelParams& model, const double* u_owned, double* u_ghosted);
+
 }  // namespace continuum

@@ -188,6 +188,8 @@ CONT_INLINE void face_run(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f
 // interleaved (ndof per cell, PETSc's layout), which GCC 12 does not vectorise (groups of 5): each
 // chunk is first transposed by single-stride loops into L1-resident arrays.
 constexpr std::ptrdiff_t chunk = 256;
+// Owned cells per z slab (sets the slab height P; the work window is P + 4 planes).
+constexpr int kSlabCells = 2048;
 
 struct PrimArgs {
   const double* u;
@@ -480,7 +482,7 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
 
   // Slab height: about 1000 owned cells per slab (a 21 x 21 plane: 2 planes; the column: all of it),
   // so the loops are long and the slab's fluxes stay in cache until they are differenced.
-  const int P = std::clamp(1024 / std::max(1, n0 * n1), 1, b.size[2]);
+  const int P = std::clamp(kSlabCells / std::max(1, n0 * n1), 1, b.size[2]);
 
   // The window of work planes: global planes [win_lo, win_hi] are computed, plane p at slot p - win_lo.
   const bool need_c = m_model.flux != FluxScheme::central;

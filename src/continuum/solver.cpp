@@ -26,6 +26,8 @@ double SolverSettings::cell_volume() const {
   return v;
 }
 
+bool Solver::s_force_scatter = false;
+
 Solver::Solver(MPI_Comm comm, const SolverSettings& s)
     : m_comm(comm), m_settings(s), m_kernel(s.model), m_policy(s.cfl, s.cooling_fraction, s.dt_max, s.dt_floor) {
   core::check_petsc(setup(), "continuum solver set-up");
@@ -59,6 +61,9 @@ PetscErrorCode Solver::setup() {
   PetscCall(DMCreateGlobalVector(m_dm, &m_u));
   PetscCall(PetscObjectSetName((PetscObject)m_u, "state"));
   PetscCall(DMCreateLocalVector(m_dm, &m_local));
+  int nranks = 1;
+  MPI_Comm_size(m_comm, &nranks);
+  m_serial = nranks == 1 && !s_force_scatter;
 
   PetscInt xs, ys, zs, xm, ym, zm, gxs, gys, gzs, gxm, gym, gzm;
   PetscCall(DMDAGetCorners(m_dm, &xs, &ys, &zs, &xm, &ym, &zm));
@@ -151,11 +156,19 @@ PetscErrorCode Solver::rhs_callback(TS, PetscReal t, Vec U, Vec F, void* ctx) {
 
 PetscErrorCode Solver::rhs_impl(PetscReal t, Vec U, Vec F) {
   PetscFunctionBeginUser;
-  PetscCall(DMGlobalToLocalBegin(m_dm, U, INSERT_VALUES, m_local));
-  PetscCall(DMGlobalToLocalEnd(m_dm, U, INSERT_VALUES, m_local));
   double* ul = nullptr;
   double* f = nullptr;
-  PetscCall(VecGetArray(m_local, &ul));
+  if (m_serial) {  // one rank: the periodic ghost copy directly (PETSc's general scatter costs ~10 %)
+    const double* ug = nullptr;
+    PetscCall(VecGetArrayRead(U, &ug));
+    PetscCall(VecGetArray(m_local, &ul));
+    serial_ghost_exchange(m_box, m_settings.model, ug, ul);
+    PetscCall(VecRestoreArrayRead(U, &ug));
+  } else {
+    PetscCall(DMGlobalToLocalBegin(m_dm, U, INSERT_VALUES, m_local));
+    PetscCall(DMGlobalToLocalEnd(m_dm, U, INSERT_VALUES, m_local));
+    PetscCall(VecGetArray(m_local, &ul));
+  }
   fill_wall_ghosts(m_box, m_settings.model, ul);
   PetscCall(VecGetArray(F, &f));
   m_kernel.evaluate(m_box, ul, g_eff(t), f);

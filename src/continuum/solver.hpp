@@ -85,6 +85,9 @@ class Solver {
   const Rates& last_rates() const { return m_last_rates; }  // global rates of the last step's start
   Rates rates() const;                                      // collective: global maxima of the current state's rates
 
+  // Tests: solvers constructed while this is set use DMGlobalToLocal even on one rank.
+  static bool s_force_scatter;
+
   // Natural-order copy of the state (rank-count independent layout), for output and checkpoints.
   Vec create_natural() const;
   void to_natural(Vec natural) const;
@@ -104,6 +107,7 @@ class Solver {
   Vec m_u = nullptr, m_local = nullptr;
   Box m_box;
   void add_floor_report(const FloorReport& r);
+  bool m_serial = false;  // one rank: serial_ghost_exchange instead of DMGlobalToLocal
   long long m_steps = 0;
   FloorReport m_floors;
   Rates m_last_rates;

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <string>
 
+#include "continuum/boundary.hpp"
 #include "continuum/time_step.hpp"
 #include "core/rng.hpp"
 #include "solver_fixtures.hpp"
@@ -186,4 +187,56 @@ TEST(Kernel, RatesEqualDirectPerCellLoop) {
     EXPECT_EQ(fast.cooling, direct.cooling) << column;
     EXPECT_GT(direct.viscous, 0);
   }
+}
+
+// The single-rank ghost exchange (boundary.cpp) against PETSc's DMGlobalToLocal: every cell of the
+// ghosted block except the wall layers (fill_wall_ghosts writes those) equal to the bit, for 3-D and
+// column grids, walls and periodic z, ghost widths 1 and 2; and the RHS through either path identical.
+TEST(Kernel, SerialGhostExchangeEqualsDMGlobalToLocal) {
+  for (bool column : {false, true})
+    for (bool walls : {true, false})
+      for (auto flux : {FluxScheme::central, FluxScheme::muscl_z}) {
+        auto s = base(column ? std::array<int, 3>{1, 1, 30} : std::array<int, 3>{7, 5, 12}, walls);
+        s.model.flux = flux;
+        continuum::Solver solver(PETSC_COMM_SELF, s);
+        rough_state(solver, 3);
+        const auto& b = solver.box();
+        Vec local;
+        ASSERT_EQ(DMCreateLocalVector(solver.dm(), &local), 0);
+        ASSERT_EQ(DMGlobalToLocalBegin(solver.dm(), solver.state(), INSERT_VALUES, local), 0);
+        ASSERT_EQ(DMGlobalToLocalEnd(solver.dm(), solver.state(), INSERT_VALUES, local), 0);
+        std::vector<double> mine(ndof * b.ghost_cells(), -1.0);
+        solver.with_owned([&](const double* u) { continuum::serial_ghost_exchange(b, s.model, u, mine.data()); });
+        const double* petsc = nullptr;
+        VecGetArrayRead(local, &petsc);
+        std::size_t compared = 0, differ = 0;
+        for (int k = b.ghost_start[2]; k < b.ghost_start[2] + b.ghost_size[2]; ++k) {
+          if (walls && (k < 0 || k >= b.global[2])) continue;
+          for (int j = b.ghost_start[1]; j < b.ghost_start[1] + b.ghost_size[1]; ++j)
+            for (int i = b.ghost_start[0]; i < b.ghost_start[0] + b.ghost_size[0]; ++i)
+              for (int c = 0; c < ndof; ++c) {
+                const std::size_t at = ndof * b.ghost_index(i, j, k) + c;
+                differ += std::memcmp(&mine[at], &petsc[at], sizeof(double)) != 0;
+                ++compared;
+              }
+        }
+        VecRestoreArrayRead(local, &petsc);
+        VecDestroy(&local);
+        EXPECT_EQ(differ, 0u) << "column " << column << " walls " << walls << " of " << compared;
+        // Every ghost cell compared is a periodic image (the walled column has no others).
+        if (!(column && walls)) {
+          EXPECT_GT(compared, ndof * b.owned_cells());
+        }
+
+        const auto direct = rhs_of(solver, 0.2);
+        continuum::Solver::s_force_scatter = true;
+        continuum::Solver scatter(PETSC_COMM_SELF, s);
+        continuum::Solver::s_force_scatter = false;
+        rough_state(scatter, 3);
+        const auto via_petsc = rhs_of(scatter, 0.2);
+        ASSERT_EQ(direct.size(), via_petsc.size());
+        std::size_t rdiff = 0;
+        for (std::size_t i = 0; i < direct.size(); ++i) rdiff += std::memcmp(&direct[i], &via_petsc[i], 8) != 0;
+        EXPECT_EQ(rdiff, 0u) << "column " << column << " walls " << walls;
+      }
 }
