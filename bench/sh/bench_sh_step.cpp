@@ -4,9 +4,9 @@
 // rank-independent transform the solver uses), of plain fftw_mpi r2c/c2r 2D transforms with transposed
 // output (FFTW_ESTIMATE and FFTW_MEASURE), and of one solver step without noise (F = 0) and with noise
 // (F = 1.2e-2, the paper's value) with each noise generator (-sh_noise_generator philox4x32, the
-// default, and the original philox4x64), and the noise draws alone (all local columns of one step) for
-// philox4x32 with the AVX2 and the generic kernel and for philox4x64. Ratios: step / FFT pair (target
-// <= 1.3), SlabFft / fftw_mpi.
+// default, on every SIMD kernel this CPU runs, and the original philox4x64), and the noise draws alone
+// (all local columns of one step). Ratios: each candidate / FFT pair (target for a step: <= 1.3),
+// SlabFft / fftw_mpi.
 #include <fftw3-mpi.h>
 #include <mpi.h>
 
@@ -14,6 +14,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "core/units.hpp"
@@ -23,13 +25,16 @@
 namespace {
 
 // Seconds per call of each of `fs`, medians over `reps` rounds; within a round the candidates run one
-// after the other (batches of `iters` calls), so a change of the machine's load affects them alike.
+// after the other (batches of `iters` calls, each after one untimed call: a solver steps repeatedly on
+// warm data, so the timing should not include reloading what the other candidates evicted), so a
+// change of the machine's load affects them alike.
 std::vector<double> interleaved_medians(MPI_Comm comm, int reps, int iters,
                                         const std::vector<std::function<void()>>& fs) {
   std::vector<std::vector<double>> t(fs.size());
   for (const auto& f : fs) f();  // warm up
   for (int r = 0; r < reps; ++r)
     for (std::size_t k = 0; k < fs.size(); ++k) {
+      fs[k]();  // untimed: brings the candidate's data back into cache (the others evicted it)
       MPI_Barrier(comm);
       const double t0 = MPI_Wtime();
       for (int i = 0; i < iters; ++i) fs[k]();
@@ -85,10 +90,10 @@ int main(int argc, char** argv) {
   std::vector<int> grids;
   for (int i = 1; i < argc; ++i) grids.push_back(std::atoi(argv[i]));
   if (grids.empty()) grids = {42, 1024};
-  if (rank == 0)
-    std::printf("%6s %5s %11s %11s %11s %11s %11s %11s %11s %11s %11s %7s %7s %7s %9s %9s\n", "grid", "ranks",
-                "fft_pair_s", "fftw_est", "fftw_meas", "step_F0_s", "step_F32_s", "step_F64_s", "noise32", "noise32gen",
-                "noise64", "F0/fft", "F32/fft", "F64/fft", "ours/fftw", "steps/s");
+  // Kernels of the philox4x32 noise this CPU runs (the solver uses the first).
+  std::vector<sh::Isa> isas;
+  for (const sh::Isa isa : {sh::Isa::avx512, sh::Isa::avx2, sh::Isa::generic})
+    if (sh::isa_available(isa)) isas.push_back(isa);
   for (int n : grids) {
     const int iters = std::max(1, int(2e6 / (double(n) * n)));
     const int reps = 15;
@@ -101,45 +106,64 @@ int main(int argc, char** argv) {
     sh::Solver quiet(comm, set);
     quiet.set_random(0.1);
     set.noise = 1.2e-2;
-    set.noise_generator = sh::NoiseGenerator::philox4x32;
-    sh::Solver noisy(comm, set);
-    noisy.set_random(0.1);
+    std::vector<std::unique_ptr<sh::Solver>> noisy;  // philox4x32 on each kernel, then philox4x64
+    for (const sh::Isa isa : isas) {
+      set.isa = isa;
+      noisy.push_back(std::make_unique<sh::Solver>(comm, set));
+    }
+    set.isa = sh::best_isa();
     set.noise_generator = sh::NoiseGenerator::philox4x64;
-    sh::Solver noisy64(comm, set);
-    noisy64.set_random(0.1);
-    // The noise of one step alone (every local column), as the solver draws it.
+    noisy.push_back(std::make_unique<sh::Solver>(comm, set));
+    for (auto& s : noisy) s->set_random(0.1);
+    // The noise of one step alone (every local column), drawn as the solver draws it.
     const core::Philox4x32 rng32(1, core::Stream::sh_noise);
     const core::Philox rng64(1, core::Stream::sh_noise);
-    std::vector<sh::Complex> xi(static_cast<std::size_t>(n));
+    const int chunk = std::max(1, 2048 / n);  // columns per draw, as in sh::Solver::step
+    std::vector<sh::Complex> xi(static_cast<std::size_t>(chunk * n));
     std::uint64_t draw_step = 0;
-    auto draw = [&](int which) {
-      const sh::SlabFft& f = noisy.fft();
-      for (int ml = 0; ml < f.cols(); ++ml) {
-        const int m = f.col_start() + ml;
-        if (which == 0) sh::draw_column_noise(rng32, draw_step, n, n, m, xi.data(), sh::best_isa());
-        if (which == 1) sh::draw_column_noise(rng32, draw_step, n, n, m, xi.data(), sh::Isa::generic);
-        if (which == 2) sh::draw_column_noise(rng64, draw_step, n, n, m, xi.data());
+    const sh::SlabFft& f = quiet.fft();
+    auto draw32 = [&](sh::Isa isa) {
+      for (int ml = 0; ml < f.cols(); ml += chunk) {
+        const int m = f.col_start() + ml, cols = std::min(chunk, f.cols() - ml);
+        sh::draw_columns_noise(rng32, draw_step, n, n, m, cols, xi.data(), isa);
       }
+      ++draw_step;
+    };
+    auto draw64 = [&] {
+      for (int ml = 0; ml < f.cols(); ++ml)
+        sh::draw_column_noise(rng64, draw_step, n, n, f.col_start() + ml, xi.data());
       ++draw_step;
     };
     auto spec = quiet.fft().make_spectrum();
     sh::SlabFft& fft = quiet.fft();
     fft.forward(spec.data());
     FftwMpiPair est(comm, n, FFTW_ESTIMATE), meas(comm, n, FFTW_MEASURE);
-    const auto t =
-        interleaved_medians(comm, reps, iters,
-                            {[&] {
-                               fft.backward(spec.data());
-                               fft.forward(spec.data());
-                             },
-                             [&] { est.run(); }, [&] { meas.run(); }, [&] { quiet.step(); }, [&] { noisy.step(); },
-                             [&] { noisy64.step(); }, [&] { draw(0); }, [&] { draw(1); }, [&] { draw(2); }});
-    if (rank == 0)
-      std::printf(
-          "%6d %5d %11.4g %11.4g %11.4g %11.4g %11.4g %11.4g %11.4g %11.4g %11.4g %7.3f %7.3f %7.3f %9.3f %9.4g\n", n,
-          size, t[0], t[1], t[2], t[3], t[4], t[5], t[6], t[7], t[8], t[3] / t[0], t[4] / t[0], t[5] / t[0],
-          t[0] / std::min(t[1], t[2]), 1.0 / t[4]);
-    if (rank == 0 && n == grids.back()) std::printf("noise kernel: %s\n", sh::isa_name(sh::best_isa()).c_str());
+    std::vector<std::string> names = {"fft pair (SlabFft)", "fftw_mpi ESTIMATE", "fftw_mpi MEASURE", "step F = 0"};
+    std::vector<std::function<void()>> fs = {[&] {
+                                               fft.backward(spec.data());
+                                               fft.forward(spec.data());
+                                             },
+                                             [&] { est.run(); }, [&] { meas.run(); }, [&] { quiet.step(); }};
+    for (std::size_t k = 0; k < isas.size(); ++k) {
+      names.push_back("step F philox4x32 " + sh::isa_name(isas[k]));
+      fs.push_back([&, k] { noisy[k]->step(); });
+    }
+    names.push_back("step F philox4x64");
+    fs.push_back([&] { noisy.back()->step(); });
+    for (const sh::Isa isa : isas) {
+      names.push_back("noise only philox4x32 " + sh::isa_name(isa));
+      fs.push_back([&, isa] { draw32(isa); });
+    }
+    names.push_back("noise only philox4x64");
+    fs.push_back(draw64);
+    const auto t = interleaved_medians(comm, reps, iters, fs);
+    if (rank == 0) {
+      std::printf("grid %d^2, %d rank(s): median s per call, ratio to the fft pair\n", n, size);
+      for (std::size_t k = 0; k < t.size(); ++k)
+        std::printf("  %-30s %11.4g %7.3f\n", names[k].c_str(), t[k], t[k] / t[0]);
+      std::printf("  SlabFft / best fftw_mpi: %.3f; steps/s (default noise): %.4g\n", t[0] / std::min(t[1], t[2]),
+                  1.0 / t[4]);
+    }
   }
   fftw_mpi_cleanup();
   MPI_Finalize();
