@@ -480,8 +480,8 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
   const int kbeg = b.start[2], kend = b.start[2] + b.size[2], nzg = b.global[2];
   auto gidx = [&](int i, int j, int k) { return std::ptrdiff_t(b.ghost_index(i, j, k)); };
 
-  // Slab height: about 1000 owned cells per slab (a 21 x 21 plane: 2 planes; the column: all of it),
-  // so the loops are long and the slab's fluxes stay in cache until they are differenced.
+  // Slab height: about kSlabCells owned cells per slab (a 21 x 21 plane: 4 planes; a column: 2048
+  // cells), so the loops are long and the slab's fluxes and work window stay in cache (L2).
   const int P = std::clamp(kSlabCells / std::max(1, n0 * n1), 1, b.size[2]);
 
   // The window of work planes: global planes [win_lo, win_hi] are computed, plane p at slot p - win_lo.
