@@ -24,12 +24,15 @@
 
 namespace {
 
-// Seconds per call of each of `fs`, medians over `reps` rounds; within a round the candidates run one
-// after the other (batches of `iters` calls, each after one untimed call: a solver steps repeatedly on
-// warm data, so the timing should not include reloading what the other candidates evicted), so a
-// change of the machine's load affects them alike.
-std::vector<double> interleaved_medians(MPI_Comm comm, int reps, int iters,
-                                        const std::vector<std::function<void()>>& fs) {
+// Seconds per call of each of `fs`: the median and the minimum over `reps` rounds; within a round the
+// candidates run one after the other (batches of `iters` calls, each after one untimed call: a solver
+// steps repeatedly on warm data, so the timing should not include reloading what the other candidates
+// evicted), so a change of the machine's load affects them alike. The minimum is the least disturbed
+// round of each candidate (a check on the medians when the shared machine is loaded).
+struct Timings {
+  std::vector<double> median, min;
+};
+Timings interleaved_timings(MPI_Comm comm, int reps, int iters, const std::vector<std::function<void()>>& fs) {
   std::vector<std::vector<double>> t(fs.size());
   for (const auto& f : fs) f();  // warm up
   for (int r = 0; r < reps; ++r)
@@ -41,14 +44,15 @@ std::vector<double> interleaved_medians(MPI_Comm comm, int reps, int iters,
       MPI_Barrier(comm);
       t[k].push_back((MPI_Wtime() - t0) / iters);
     }
-  std::vector<double> med;
+  Timings out;
   for (auto& v : t) {
     std::sort(v.begin(), v.end());
-    double m = v[v.size() / 2];
-    MPI_Bcast(&m, 1, MPI_DOUBLE, 0, comm);
-    med.push_back(m);
+    double m[2] = {v[v.size() / 2], v[0]};
+    MPI_Bcast(m, 2, MPI_DOUBLE, 0, comm);
+    out.median.push_back(m[0]);
+    out.min.push_back(m[1]);
   }
-  return med;
+  return out;
 }
 
 // Plain fftw_mpi r2c + c2r 2D pair with transposed intermediate layout.
@@ -156,11 +160,14 @@ int main(int argc, char** argv) {
     }
     names.push_back("noise only philox4x64");
     fs.push_back(draw64);
-    const auto t = interleaved_medians(comm, reps, iters, fs);
+    const Timings tm = interleaved_timings(comm, reps, iters, fs);
+    const auto& t = tm.median;
     if (rank == 0) {
-      std::printf("grid %d^2, %d rank(s): median s per call, ratio to the fft pair\n", n, size);
+      std::printf("grid %d^2, %d rank(s): s per call (median, min of %d rounds), ratio to the fft pair (median, min)\n",
+                  n, size, reps);
       for (std::size_t k = 0; k < t.size(); ++k)
-        std::printf("  %-30s %11.4g %7.3f\n", names[k].c_str(), t[k], t[k] / t[0]);
+        std::printf("  %-30s %11.4g %11.4g %7.3f %7.3f\n", names[k].c_str(), t[k], tm.min[k], t[k] / t[0],
+                    tm.min[k] / tm.min[0]);
       std::printf("  SlabFft / best fftw_mpi: %.3f; steps/s (default noise): %.4g\n", t[0] / std::min(t[1], t[2]),
                   1.0 / t[4]);
     }
