@@ -17,6 +17,9 @@ add_mpi_test(NAME sh.cli.unknown_option NP 1 COMMAND shaker-sh -sh_bogus 1 -outp
 set_tests_properties(sh.cli.unknown_option PROPERTIES PASS_REGULAR_EXPRESSION "unknown option: -sh_bogus")
 add_mpi_test(NAME sh.cli.bad_value NP 1 COMMAND shaker-sh -sh_dt -1 -output cli-bad LABELS unit)
 set_tests_properties(sh.cli.bad_value PROPERTIES PASS_REGULAR_EXPRESSION "option -sh_dt = '-1': outside the valid range")
+add_mpi_test(NAME sh.cli.bad_noise_generator NP 1 COMMAND shaker-sh -sh_noise_generator mt19937 -output cli-gen LABELS unit)
+set_tests_properties(sh.cli.bad_noise_generator PROPERTIES PASS_REGULAR_EXPRESSION
+                     "option -sh_noise_generator = 'mt19937': expected one of")
 add_test(NAME sh.sigterm_restart
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sigterm_restart.sh $<TARGET_FILE:shaker-sh> ${CMAKE_CURRENT_BINARY_DIR}/scratch/sigterm)
 set_tests_properties(sh.sigterm_restart PROPERTIES LABELS regression ENVIRONMENT "${SHAKER_MPI_ENV}" TIMEOUT 120)
