@@ -60,7 +60,9 @@ void Progress::update(double done, double sim_time, const std::string& extra) {
   print(done, sim_time, extra);
 }
 
-void Progress::finish(double done, double sim_time, const std::string& extra) { print(done, sim_time, extra); }
+void Progress::finish(double done, double sim_time, const std::string& extra) {
+  print(done, sim_time, extra);
+}
 
 void Progress::print(double done, double sim_time, const std::string& extra) {
   const double elapsed = m_clock.seconds();

@@ -20,9 +20,7 @@ std::string format_duration(double seconds);  // "2m32s", "1h05m", "0.8s"
 class Stopwatch {
  public:
   Stopwatch() : m_start(std::chrono::steady_clock::now()) {}
-  double seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
-  }
+  double seconds() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count(); }
   void restart() { m_start = std::chrono::steady_clock::now(); }
 
  private:

@@ -3,13 +3,13 @@
 #include <petscsys.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <numbers>
 #include <sstream>
-#include <cctype>
-#include <cstdlib>
 
 #include "core/error.hpp"
 
@@ -70,8 +70,8 @@ ParamTable& ParamTable::real(std::string_view name, double def, std::string_view
   return *this;
 }
 
-ParamTable& ParamTable::integer(std::string_view name, long long def, std::string_view unit,
-                                std::string_view help, Range range) {
+ParamTable& ParamTable::integer(std::string_view name, long long def, std::string_view unit, std::string_view help,
+                                Range range) {
   add(name, ParamKind::Integer, std::to_string(def), unit, help).range = range;
   if (!range.contains(static_cast<double>(def)))
     throw Error("default of -" + m_prefix + std::string(name) + " outside its range");
@@ -107,11 +107,16 @@ ParamTable& ParamTable::restartable() {
 
 static std::string kind_name(ParamKind k) {
   switch (k) {
-    case ParamKind::Real: return "a real number";
-    case ParamKind::Integer: return "an integer";
-    case ParamKind::Boolean: return "true or false";
-    case ParamKind::Text: return "text";
-    case ParamKind::Choice: return "one of the choices";
+    case ParamKind::Real:
+      return "a real number";
+    case ParamKind::Integer:
+      return "an integer";
+    case ParamKind::Boolean:
+      return "true or false";
+    case ParamKind::Text:
+      return "text";
+    case ParamKind::Choice:
+      return "one of the choices";
   }
   return "?";
 }
@@ -133,8 +138,7 @@ Config::Entry parse_value(const ParamSpec& spec, std::string_view raw, bool set)
   Config::Entry e{spec, trim(raw), 0.0, set};
   const std::string& t = e.value;
   auto bad = [&](const std::string& why) {
-    return Error("option -" + spec.name + " = '" + t + "': " + why + " (" + spec.help + ", unit " + spec.unit +
-                 ")");
+    return Error("option -" + spec.name + " = '" + t + "': " + why + " (" + spec.help + ", unit " + spec.unit + ")");
   };
   switch (spec.kind) {
     case ParamKind::Real: {
@@ -177,7 +181,8 @@ Config::Entry parse_value(const ParamSpec& spec, std::string_view raw, bool set)
       e.value = e.number != 0 ? "true" : "false";
       break;
     }
-    case ParamKind::Text: break;
+    case ParamKind::Text:
+      break;
     case ParamKind::Choice:
       if (std::find(spec.choices.begin(), spec.choices.end(), t) == spec.choices.end())
         throw bad("expected one of {" + join(spec.choices, ", ") + "}");
@@ -205,7 +210,9 @@ Config::Entry& Config::find_mut(std::string_view name) {
   return const_cast<Entry&>(static_cast<const Config*>(this)->find(name));
 }
 
-bool Config::has(std::string_view name) const { return m_index.count(name) != 0; }
+bool Config::has(std::string_view name) const {
+  return m_index.count(name) != 0;
+}
 
 double Config::real(std::string_view name) const {
   const auto& e = find(name);
@@ -226,9 +233,13 @@ bool Config::boolean(std::string_view name) const {
   return e.number != 0;
 }
 
-const std::string& Config::text(std::string_view name) const { return find(name).value; }
+const std::string& Config::text(std::string_view name) const {
+  return find(name).value;
+}
 
-bool Config::was_set(std::string_view name) const { return find(name).set; }
+bool Config::was_set(std::string_view name) const {
+  return find(name).set;
+}
 
 void Config::set(std::string_view name, std::string_view value) {
   auto& e = find_mut(name);
@@ -290,7 +301,9 @@ PetscErrorCode query_table(MPI_Comm comm, const ParamTable& table, std::vector<R
 }  // namespace
 
 static bool g_help = false;
-bool help_requested() { return g_help; }
+bool help_requested() {
+  return g_help;
+}
 
 Config read_config(MPI_Comm comm, std::span<const ParamTable* const> tables) {
   PetscBool help = PETSC_FALSE;
@@ -327,8 +340,9 @@ std::vector<std::string> reject_unknown_options(std::span<const std::string> for
   for (PetscInt i = 0; i < n; ++i) {
     std::string name = names[i];  // without the dash
     // Options PETSc itself reads at PetscFinalize (not yet "used" here) are not unknown.
-    static const char* finalize_opts[] = {"log_view", "options_left", "malloc_dump", "malloc_debug",
-                                          "memory_view", "objects_dump", "check_pointer_intensity"};
+    static const char* finalize_opts[] = {
+        "log_view",     "options_left",           "malloc_dump", "malloc_debug", "memory_view",
+        "objects_dump", "check_pointer_intensity"};
     bool petsc_final = false;
     for (const char* f : finalize_opts)
       if (name.rfind(f, 0) == 0) petsc_final = true;

@@ -33,12 +33,8 @@ struct Range {
   static Range closed(double a, double b) { return {a, b, false, false}; }
   static Range left_open(double a, double b) { return {a, b, true, false}; }   // (a, b]
   static Range right_open(double a, double b) { return {a, b, false, true}; }  // [a, b)
-  static Range positive(double hi = std::numeric_limits<double>::infinity()) {
-    return {0.0, hi, true, false};
-  }
-  static Range nonnegative(double hi = std::numeric_limits<double>::infinity()) {
-    return {0.0, hi, false, false};
-  }
+  static Range positive(double hi = std::numeric_limits<double>::infinity()) { return {0.0, hi, true, false}; }
+  static Range nonnegative(double hi = std::numeric_limits<double>::infinity()) { return {0.0, hi, false, false}; }
   bool contains(double v) const;
   std::string describe() const;  // "(0, 1]" etc.
 };
@@ -46,10 +42,10 @@ struct Range {
 struct ParamSpec {
   std::string name;  // full option name without the leading dash, e.g. "gamma" or "sh_eps"
   ParamKind kind = ParamKind::Real;
-  std::string default_value;  // textual default ("" = empty text)
-  std::string unit;           // "1" for dimensionless, "sigma", "sqrt(sigma/g)", "cycles", ...
-  std::string help;           // meaning, one line
-  Range range;                // Real and Integer
+  std::string default_value;         // textual default ("" = empty text)
+  std::string unit;                  // "1" for dimensionless, "sigma", "sqrt(sigma/g)", "cycles", ...
+  std::string help;                  // meaning, one line
+  Range range;                       // Real and Integer
   std::vector<std::string> choices;  // Choice
   bool restart_may_change = false;   // e.g. run length: may differ between a checkpoint and its restart
 };
@@ -76,8 +72,7 @@ class ParamTable {
   const std::vector<ParamSpec>& specs() const { return m_specs; }
 
  private:
-  ParamSpec& add(std::string_view name, ParamKind kind, std::string def, std::string_view unit,
-                 std::string_view help);
+  ParamSpec& add(std::string_view name, ParamKind kind, std::string def, std::string_view unit, std::string_view help);
   std::string m_title;
   std::string m_prefix;
   std::vector<ParamSpec> m_specs;

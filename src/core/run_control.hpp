@@ -12,9 +12,9 @@ namespace core {
 const ParamTable& run_table();
 
 struct RunControl {
-  std::string output;      // output directory (created by the solver after the options are valid)
-  std::string restart;     // "" (fresh run), "latest" (newest checkpoint in <output>/checkpoints) or a file
-  int checkpoint_keep = 3;  // newest checkpoints kept
+  std::string output;             // output directory (created by the solver after the options are valid)
+  std::string restart;            // "" (fresh run), "latest" (newest checkpoint in <output>/checkpoints) or a file
+  int checkpoint_keep = 3;        // newest checkpoints kept
   double progress_interval = 10;  // seconds of wall time between progress lines
 
   static RunControl from_config(const Config& cfg);

@@ -24,13 +24,10 @@ const ParamTable& scene_table() {
         .real("restitution", 0.7, "1",
               "normal restitution e (MD: its value for v_n >= sqrt(g sigma); continuum: the constant e)",
               Range::left_open(0, 1))
-        .real("ceiling", 200, "sigma", "MD ceiling height (fixed, lab frame, above z = 0)",
-              Range::left_open(0, 1e5))
-        .integer("transient_cycles", 400, "cycles", "plate cycles before averaging starts",
-                 Range::closed(0, 1e9))
+        .real("ceiling", 200, "sigma", "MD ceiling height (fixed, lab frame, above z = 0)", Range::left_open(0, 1e5))
+        .integer("transient_cycles", 400, "cycles", "plate cycles before averaging starts", Range::closed(0, 1e9))
         .restartable()
-        .integer("average_cycles", 100, "cycles", "plate cycles averaged after the transient",
-                 Range::closed(0, 1e9))
+        .integer("average_cycles", 100, "cycles", "plate cycles averaged after the transient", Range::closed(0, 1e9))
         .restartable()
         .real("sample_phase", 0, "cycles",
               "phase of the cycle at which patterns are sampled (0: plate at mid height moving up)",
@@ -82,8 +79,14 @@ Scene Scene::from_config(const Config& cfg) {
   return s;
 }
 
-double Scene::plate_z(double t) const { return amplitude * (1.0 + std::sin(omega * t)); }
-double Scene::plate_v(double t) const { return amplitude * omega * std::cos(omega * t); }
-double Scene::plate_a(double t) const { return -amplitude * omega * omega * std::sin(omega * t); }
+double Scene::plate_z(double t) const {
+  return amplitude * (1.0 + std::sin(omega * t));
+}
+double Scene::plate_v(double t) const {
+  return amplitude * omega * std::cos(omega * t);
+}
+double Scene::plate_a(double t) const {
+  return -amplitude * omega * omega * std::sin(omega * t);
+}
 
 }  // namespace core

@@ -61,7 +61,7 @@ TEST(Parameters, BadValuesNameTheOption) {
     }
     return std::string();
   };
-  EXPECT_NE(message("demo_x", "0").find("-demo_x"), std::string::npos);        // range (0, 10]
+  EXPECT_NE(message("demo_x", "0").find("-demo_x"), std::string::npos);  // range (0, 10]
   EXPECT_NE(message("demo_x", "0").find("(0, 10]"), std::string::npos);
   EXPECT_NE(message("demo_x", "abc").find("real number"), std::string::npos);  // type
   EXPECT_NE(message("demo_n", "2.5").find("integer"), std::string::npos);
