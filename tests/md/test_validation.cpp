@@ -1,10 +1,14 @@
 // Long checks (ctest label validation, -DSHAKER_VALIDATION=ON): the hard-case sweep and the sensitivity
-// of the resting-contact rules. MD_SWEEP_CYCLES shortens the sweep for a manual look.
+// of the resting-contact rules. MD_SWEEP_CYCLES shortens the sweep for a manual look, MD_SWEEP_GAMMAS and
+// MD_SWEEP_FSTARS (space-separated values) select part of it, MD_V_REST and MD_TC override the resting
+// rules of the sweep (for a manual look at their cost).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
+#include <sstream>
 #include <vector>
 
 #include "md/engine.hpp"
@@ -30,8 +34,19 @@ Layer layer(double L, double gamma, double fstar, double v_rest = 1e-3, double t
   l.cfg.wall = l.cfg.pair;
   l.cfg.v_rest = v_rest;
   l.cfg.tc = tc;
+  if (const char* vr = std::getenv("MD_V_REST")) l.cfg.v_rest = std::atof(vr);
+  if (const char* t = std::getenv("MD_TC")) l.cfg.tc = std::atof(t);
   l.n = std::llround(6 * L * L);
   return l;
+}
+
+std::vector<double> values_from_env(const char* name, std::vector<double> fallback) {
+  const char* v = std::getenv(name);
+  if (!v) return fallback;
+  std::vector<double> out;
+  std::istringstream in(v);
+  for (double x; in >> x;) out.push_back(x);
+  return out;
 }
 
 struct Stats {
@@ -52,12 +67,17 @@ Stats stats(const std::vector<double>& v) {
 TEST(MdValidation, HardCasesRunWithoutStallOverlapOrLostParticle) {
   // The sweep: Gamma 1.0 ... 3.0 x f* 0.15 ... 0.6, 100 cycles each, paper physics with the
   // resting rules, in a 4 x 4 box (96 particles: the rules and the plate act per particle, the box only
-  // sets the cost). A stall (events without progress of time) is caught by bounding the events of every
-  // 1/100 cycle; overlaps and particles below the plate or outside their cells by a full state check
-  // every 10 cycles; a lost particle by the particle count and the box bounds.
+  // sets the cost). A stall (a Zeno sequence: events without progress of time) is caught by bounding the
+  // events of every cycle at 2e6 per particle; a sequence that never ends would also hang advance_to
+  // and hit the ctest timeout. The bound is 10x the measured mean of the worst case: a layer resting on
+  // the plate all cycle (Gamma = 1.0, f* = 0.15) costs 1.8e5 collisions per particle per cycle (kept
+  // at the rules' velocity floor: rate ~ g/v_rest per contact), in bursts that reach 1e5 per particle
+  // within 1/100 cycle (a TC-elastic cluster at tiny gaps, 98.6% of its collisions elastic) and end.
+  // Overlaps and particles below the plate or outside their cells by a full state check every 10
+  // cycles; a lost particle by the particle count and the box bounds.
   const int cycles = std::getenv("MD_SWEEP_CYCLES") ? std::atoi(std::getenv("MD_SWEEP_CYCLES")) : 100;
-  for (double gamma : {1.0, 1.5, 2.0, 2.5, 3.0}) {
-    for (double fstar : {0.15, 0.3, 0.45, 0.6}) {
+  for (double gamma : values_from_env("MD_SWEEP_GAMMAS", {1.0, 1.5, 2.0, 2.5, 3.0})) {
+    for (double fstar : values_from_env("MD_SWEEP_FSTARS", {0.15, 0.3, 0.45, 0.6})) {
       Layer l = layer(4, gamma, fstar);
       const double A = l.cfg.plate.amplitude();
       const md::InitialState s = md::loose_packing(4, 4, l.n, 2 * A + 0.55, 0.1, 1);
@@ -65,13 +85,12 @@ TEST(MdValidation, HardCasesRunWithoutStallOverlapOrLostParticle) {
       e.set_particles(s.r, s.v, 0.0);
       e.start(0.0);
       bool ok = true;
+      std::uint64_t worst = 0;  // most events in one cycle
       for (int k = 1; k <= cycles && ok; ++k) {
-        for (int q = 1; q <= 100 && ok; ++q) {
-          const std::uint64_t before = e.counters().total();
-          e.advance_to((k - 1 + q / 100.0) * l.T);
-          // 1e5 events per particle in 1/100 cycle would be a stall (resting layers need ~500).
-          if (e.counters().total() - before > 100000ull * static_cast<std::uint64_t>(l.n)) ok = false;
-        }
+        const std::uint64_t before = e.counters().total();
+        e.advance_to(k * l.T);
+        worst = std::max(worst, e.counters().total() - before);
+        if (e.counters().total() - before > 2000000ull * static_cast<std::uint64_t>(l.n)) ok = false;
         if (k % 10 == 0 || k == cycles) {
           const md::StateCheck c = e.check_state(e.now());
           EXPECT_EQ(c.overlaps, 0u) << "Gamma " << gamma << " f* " << fstar << " cycle " << k;
@@ -90,12 +109,12 @@ TEST(MdValidation, HardCasesRunWithoutStallOverlapOrLostParticle) {
       }
       std::printf(
           "sweep: Gamma %.2f f* %.2f: %d cycles, %.4g collisions per particle per cycle, %.3g%% TC-elastic, "
-          "%llu rests\n",
+          "%llu rests, at most %.3g events per particle in one cycle\n",
           gamma, fstar, cycles,
           static_cast<double>(e.counters().pair + e.counters().plate) / (static_cast<double>(l.n) * cycles),
           100.0 * static_cast<double>(e.counters().tc_elastic) /
               static_cast<double>(std::max<std::uint64_t>(1, e.counters().pair + e.counters().plate)),
-          static_cast<unsigned long long>(e.counters().rests));
+          static_cast<unsigned long long>(e.counters().rests), static_cast<double>(worst) / static_cast<double>(l.n));
     }
   }
 }
