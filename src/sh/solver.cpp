@@ -87,17 +87,64 @@ void Solver::set_stripes(double amplitude, int mx, int my) {
   });
 }
 
+namespace {
+
+// One row of the nonlinear term: r[i] <- -((p p) p), p = r[i] inv_n. Every kernel does the same IEEE
+// operations per point (the sign flip as a sign-bit xor, as the scalar -x), so all give the same bits
+// (tested with the update kernels). At 42^2 this loop was ~4% of a noisy step as 2-wide code, ~1.3%
+// as 8-wide.
+void cube_generic(double* r, int n0, int n, double inv_n) {
+  for (int i = n0; i < n; ++i) {
+    const double p = r[i] * inv_n;
+    r[i] = -(p * p * p);
+  }
+}
+
+#if defined(__x86_64__)
+__attribute__((target("avx512f"), always_inline)) inline __m512d neg_cube8(__m512d x, __m512d s) {
+  const __m512i sign = _mm512_set1_epi64(static_cast<long long>(0x8000000000000000ull));
+  const __m512d p = _mm512_mul_pd(x, s);
+  return _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(_mm512_mul_pd(_mm512_mul_pd(p, p), p)), sign));
+}
+
+__attribute__((target("avx512f"))) void cube_avx512(double* r, int n, double inv_n) {
+  const __m512d s = _mm512_set1_pd(inv_n);
+  int i = 0;
+  for (; i + 8 <= n; i += 8) _mm512_storeu_pd(r + i, neg_cube8(_mm512_loadu_pd(r + i), s));
+  if (i < n) {
+    const __mmask8 k = static_cast<__mmask8>((1u << (n - i)) - 1);
+    _mm512_mask_storeu_pd(r + i, k, neg_cube8(_mm512_maskz_loadu_pd(k, r + i), s));
+  }
+}
+
+__attribute__((target("avx2"))) void cube_avx2(double* r, int n, double inv_n) {
+  const __m256d s = _mm256_set1_pd(inv_n), sign = _mm256_set1_pd(-0.0);
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const __m256d p = _mm256_mul_pd(_mm256_loadu_pd(r + i), s);
+    _mm256_storeu_pd(r + i, _mm256_xor_pd(_mm256_mul_pd(_mm256_mul_pd(p, p), p), sign));
+  }
+  cube_generic(r, i, n, inv_n);
+}
+#endif
+
+void cube_row(Isa isa, double* r, int n, double inv_n) {
+#if defined(__x86_64__)
+  if (isa == Isa::avx512) return cube_avx512(r, n, inv_n);
+  if (isa == Isa::avx2) return cube_avx2(r, n, inv_n);
+#endif
+  (void)isa;
+  cube_generic(r, 0, n, inv_n);
+}
+
+}  // namespace
+
 void Solver::nonlinear(Complex* out) {
   m_fft.backward(m_psi.data());
   const double inv_n = 1.0 / double(m_set.grid.points());
   const int nx = m_set.grid.nx;
-  for (int jl = 0; jl < m_fft.rows(); ++jl) {
-    double* r = m_fft.real() + std::size_t(jl) * m_fft.real_stride();
-    for (int i = 0; i < nx; ++i) {
-      const double p = r[i] * inv_n;
-      r[i] = -(p * p * p);
-    }
-  }
+  for (int jl = 0; jl < m_fft.rows(); ++jl)
+    cube_row(m_set.isa, m_fft.real() + std::size_t(jl) * m_fft.real_stride(), nx, inv_n);
   m_fft.forward(out);
 }
 
