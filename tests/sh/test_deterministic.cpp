@@ -15,10 +15,10 @@ using sh::Scheme;
 
 namespace {
 
-// Steady stripes psi = sum_{n odd} a_n cos(n x) of the 1-D SH equation at k = 1 (F = 0), by Newton's
-// method on the Galerkin equations (eps - (1 - n^2)^2) a_n = [psi^3]_n with `harmonics` odd modes.
+// Steady stripes psi = sum_{n odd} a_n cos(n k x) of the 1-D SH equation (F = 0), by Newton's method
+// on the Galerkin equations (eps - (1 - n^2 k^2)^2) a_n = [psi^3]_n with `harmonics` odd modes.
 // [f]_n is the cosine coefficient, computed by quadrature on M points (exact for these polynomials).
-std::vector<double> galerkin_stripes(double eps, int harmonics) {
+std::vector<double> galerkin_stripes(double eps, int harmonics, double k = 1.0) {
   const int M = 96;
   std::vector<double> a(harmonics, 0.0);
   a[0] = std::sqrt(4 * eps / 3);
@@ -38,7 +38,7 @@ std::vector<double> galerkin_stripes(double eps, int harmonics) {
     std::vector<double> r(harmonics), jac(harmonics * harmonics);
     for (int h = 0; h < harmonics; ++h) {
       const int n = 2 * h + 1;
-      const double lin = eps - (1.0 - n * n) * (1.0 - n * n);
+      const double lin = eps - (1.0 - n * n * k * k) * (1.0 - n * n * k * k);
       r[h] = lin * a[h] - coef(cube, n);
       for (int c = 0; c < harmonics; ++c) {
         std::vector<double> d(M);
@@ -281,6 +281,125 @@ TEST(ShDeterministic, EckhausUnstableStripesPhaseSlipIntoTheStableBand) {
       EXPECT_EQ(m, 40);  // inside the band: no phase slip
     } else {
       EXPECT_GT(m, 40);  // wavelengths were added
+    }
+  }
+}
+
+namespace {
+
+// Growth rate of the zigzag mode of the stripes psi0 = sum_{n odd} a_n cos(n k x) (Galerkin, above) at
+// wavenumber l along the stripes: the largest eigenvalue of the SH operator linearised about psi0,
+// eps - (1 + Laplacian)^2 - 3 psi0^2, on perturbations g = e^{i l y} sum_{j odd} b_j sin(j k x) (the
+// phase mode; multiplication by the even psi0^2 keeps the sine sector apart from the cosine, amplitude,
+// sector). Matrix elements by quadrature on M points (exact), the eigenvalue by power iteration on the
+// (its other eigenvalues are those of the harmonics, <= eps - (1 - 9 k^2)^2 + ...), by inverse iteration.
+double zigzag_rate(double eps, double k, const std::vector<double>& a, double l) {
+  const int M = 96, J = int(a.size());
+  std::vector<double> psi2(M, 0.0);
+  for (int p = 0; p < M; ++p) {
+    double v = 0;
+    for (int h = 0; h < J; ++h) v += a[h] * std::cos((2 * h + 1) * 2 * core::pi * p / M);
+    psi2[p] = v * v;
+  }
+  std::vector<double> mat(J * J);
+  for (int i = 0; i < J; ++i)
+    for (int j = 0; j < J; ++j) {
+      double q = 0;
+      for (int p = 0; p < M; ++p)
+        q += psi2[p] * std::sin((2 * i + 1) * 2 * core::pi * p / M) * std::sin((2 * j + 1) * 2 * core::pi * p / M);
+      const double kj2 = (2 * j + 1) * (2 * j + 1) * k * k;
+      mat[i * J + j] = (i == j ? eps - (1 - kj2 - l * l) * (1 - kj2 - l * l) : 0.0) - 3 * 2 * q / M;
+    }
+  // Inverse iteration with the shift mu = 0.1 above the top eigenvalue (|sigma| < 1e-2 here; the others
+  // are below -50), Gaussian elimination with partial pivoting; the Rayleigh quotient of M at the end.
+  const double mu = 0.1;
+  std::vector<double> b(J, 1.0 / std::sqrt(double(J)));
+  for (int it = 0; it < 30; ++it) {
+    std::vector<double> m = mat, x = b;
+    for (int i = 0; i < J; ++i) m[i * J + i] -= mu;
+    for (int c = 0; c < J; ++c) {
+      int piv = c;
+      for (int h = c + 1; h < J; ++h)
+        if (std::fabs(m[h * J + c]) > std::fabs(m[piv * J + c])) piv = h;
+      for (int q = 0; q < J; ++q) std::swap(m[c * J + q], m[piv * J + q]);
+      std::swap(x[c], x[piv]);
+      for (int h = c + 1; h < J; ++h) {
+        const double f = m[h * J + c] / m[c * J + c];
+        for (int q = c; q < J; ++q) m[h * J + q] -= f * m[c * J + q];
+        x[h] -= f * x[c];
+      }
+    }
+    for (int c = J - 1; c >= 0; --c) {
+      for (int q = c + 1; q < J; ++q) x[c] -= m[c * J + q] * x[q];
+      x[c] /= m[c * J + c];
+    }
+    double norm = 0;
+    for (double v : x) norm += v * v;
+    for (int i = 0; i < J; ++i) b[i] = x[i] / std::sqrt(norm);
+  }
+  double lambda = 0;
+  for (int i = 0; i < J; ++i)
+    for (int j = 0; j < J; ++j) lambda += b[i] * mat[i * J + j] * b[j];
+  return lambda;
+}
+
+}  // namespace
+
+TEST(ShDeterministic, ZigzagInstabilityGrowsAtTheFloquetRate) {
+  // validation.md C4: stripes with k below the zigzag boundary k_zz ~ 1 - eps^2/1024 develop zigzags,
+  // stripes with k > 1 do not. eps = 0.2; stripes along x (8 wavelengths, 12 points each) in a box
+  // 2 pi 2 / 0.2 long along them, so that l = 0.1 n; 1e-6 noise seeds every mode. F = 0.
+  // Amplitude-equation estimate (Newell-Whitehead-Segel, phase equation phi_t = 4 q phi_yy - phi_yyyy,
+  // q = k - 1): sigma(l) = -4 q l^2 - l^4, at k = 0.98 1.6e-3 for l = 0.2 (the maximum), 7e-4 for l = 0.1,
+  // < 0 from l = 0.283. The reference is the exact linear rate about the Galerkin stripes (zigzag_rate).
+  // Measured: the power of the (k, +-l) modes, E(t), after the cosine (amplitude) sector has decayed
+  // (rate ~ -2 eps): sigma = ln(E(t2)/E(t1)) / (2 (t2 - t1)) over t = 1000 ... 4000, where the zigzag
+  // amplitude stays below 1e-3 of the stripes' (linear). Measured at dt = 0.5: etd2 within 0.07% of the
+  // Floquet rate for the growing modes and 0.35% for the decaying l = 0.2 at k = 1.02 (tolerance 1% +
+  // 5e-6); etd1, first order, is 5.1% fast for every mode (a uniform factor: tolerance 7% + 5e-6). The
+  // amplitude-equation estimate is off by 2.5% at l = 0.2 (O(eps) corrections), so the Floquet
+  // reference is what tells a wrong nonlinear coupling or a wrong Laplacian symbol from the physics.
+  const double eps = 0.2;
+  for (double k : {0.98, 1.02}) {
+    const auto a = galerkin_stripes(eps, 6, k);
+    const double lx = 2 * core::pi * 8 / k, ly = 2 * core::pi * 2 / 0.2;
+    const int nx = 96, ny = 80;
+    for (Scheme scheme : {Scheme::etd1, Scheme::etd2}) {
+      sh::Solver s(MPI_COMM_WORLD, shtest::settings(shtest::grid(nx, ny, lx, ly), eps, 0.0, 0.5, scheme));
+      core::Philox rng(7, core::Stream::pattern_test);
+      s.set_field([&](int i, int j) {
+        double v = 0;
+        for (int h = 0; h < int(a.size()); ++h) v += a[h] * std::cos((2 * h + 1) * 2 * core::pi * 8 * i / nx);
+        return v + 1e-6 * rng.normals(0, std::uint64_t(j * nx + i))[0];
+      });
+      const double t1 = 1000, t2 = 4000;
+      auto power = [&](int n) {
+        const auto spec = gather_spectrum(s);
+        return std::norm(spec[8 * ny + n]) + std::norm(spec[8 * ny + ny - n]);
+      };
+      s.run(std::int64_t(t1 / 0.5));
+      std::vector<double> e1, e2;
+      for (int n = 1; n <= 4; ++n) e1.push_back(power(n));
+      s.run(std::int64_t((t2 - t1) / 0.5));
+      for (int n = 1; n <= 4; ++n) e2.push_back(power(n));
+      for (int n = 1; n <= 4; ++n) {
+        const double l = 0.1 * n, ref = zigzag_rate(eps, k, a, l);
+        const double got = std::log(e2[n - 1] / e1[n - 1]) / (2 * (t2 - t1));
+        if (testsupport::rank() == 0)
+          std::printf("zigzag k = %.2f %s l = %.1f: rate %.4e (Floquet %.4e, amplitude equation %.4e)\n", k,
+                      sh::scheme_name(scheme).c_str(), l, got, ref, -4 * (k - 1) * l * l - l * l * l * l);
+        // A mode decaying faster than ~6e-3 is below the products of the growing ones (l = 0.4 follows
+        // the square of l = 0.2 at twice its rate) or at round-off by t1: it is not compared.
+        if (ref < -6e-3) continue;
+        const double tol = (scheme == Scheme::etd2 ? 0.01 : 0.07) * std::fabs(ref) + 5e-6;
+        EXPECT_NEAR(got, ref, tol) << sh::scheme_name(scheme) << " k " << k << " l " << l;
+        if (k < 1 && n <= 2) {
+          EXPECT_GT(got, 0.0) << "no zigzag growth at l = " << l;
+        }
+        if (k > 1) {
+          EXPECT_LT(got, 0.0) << "zigzag growth at k > 1, l = " << l;
+        }
+      }
     }
   }
 }
