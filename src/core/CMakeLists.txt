@@ -1,6 +1,7 @@
 add_library(shaker_core
   app.cpp
   log.cpp
+  memory.cpp
   parameters.cpp
   run_control.cpp
   scene.cpp

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/memory.hpp"
 #include "core/run_control.hpp"
 #include "core/scene.hpp"
 #include "core/version.hpp"
@@ -405,14 +406,22 @@ RunResult run(MPI_Comm comm, const core::Config& cfg) {
         static_cast<double>((run_count.pair + run_count.plate) - (start_count.pair + start_count.plate));
     const double rate = res.wall_seconds > 0 ? coll / res.wall_seconds : 0;
     const double sec_cycle = cycle > start_cycle ? res.wall_seconds / static_cast<double>(cycle - start_cycle) : 0;
-    char line[640];
+    // Memory of the largest rank: the peak resident set (everything, shared-library pages included)
+    // and the private (anonymous) resident memory now (docs/benchmarks.md, "md").
+    const core::MemoryUsage mu = core::memory_usage();
+    double mem[2] = {mu.peak_resident, mu.private_resident};
+    MPI_Allreduce(MPI_IN_PLACE, mem, 2, MPI_DOUBLE, MPI_MAX, comm);
+    const double per = 1.0 / static_cast<double>(std::max<long long>(1, scene.particles));
+    char line[768];
     std::snprintf(line, sizeof line,
                   "md %gx%g N=%lld f*=%.6g Gamma=%.6g e=%.3g: <psi^2> = %.6g +- %.2g, P_max = %.4f +- %.2g "
                   "(%zu cycles averaged after %lld); layer height %.4g; %.4g collisions/particle/cycle; %lld "
-                  "cycles in %.4g s (%.3g s/cycle, %.3g pair+plate collisions/s)",
+                  "cycles in %.4g s (%.3g s/cycle, %.3g pair+plate collisions/s); peak memory %.1f MB "
+                  "(%.0f B/particle), private %.1f MB (%.0f B/particle)",
                   scene.lx, scene.ly, scene.particles, scene.fstar, scene.gamma, scene.restitution, res.psi2_mean,
                   res.psi2_sem, res.pmax_mean, res.pmax_sem, win.psi2.size(), scene.transient_cycles, hm, cm,
-                  cycle - start_cycle, res.wall_seconds, sec_cycle, rate);
+                  cycle - start_cycle, res.wall_seconds, sec_cycle, rate, mem[0] / 1e6, mem[0] * per, mem[1] / 1e6,
+                  mem[1] * per);
     series.summary("psi2_mean", res.psi2_mean);
     series.summary("psi2_sem", res.psi2_sem);
     series.summary("pmax_mean", res.pmax_mean);
@@ -431,6 +440,8 @@ RunResult run(MPI_Comm comm, const core::Config& cfg) {
     series.summary("fstar", scene.fstar);
     series.summary("seconds_per_cycle", sec_cycle);
     series.summary("collisions_per_second", rate);
+    series.summary("peak_resident_bytes", mem[0]);
+    series.summary("private_resident_bytes", mem[1]);
     series.summary("line", std::string(line));
     if (profiles.cycles() > 0) {
       // Vertical profiles (docs/formats.md).
