@@ -13,6 +13,20 @@ together with wall seconds per cycle and steps per cycle.
   tools/continuum_study.py --study dilute     # density floor, diffusivity cap, temperature ceiling
   tools/continuum_study.py --study bc         # boundary-condition candidates (against MD: compare_profiles.py)
   tools/continuum_study.py --study custom --variants "a:-cont_dz 1" "b:-cont_dz 0.5" --reference b
+  tools/continuum_study.py --study scheme_psi # time schemes on a growing stripe pattern (<psi^2> column)
+
+--study scheme_psi instead runs the quasi-2-D box of the onset scan (scenes/paper-42-onset.yaml, -ly 6,
+ceiling 40 sigma, dz = 0.5, the pattern-forming sensitivity setting -cont_nu_transport 0.60, seed 1,
+Gamma = 1.9, --cycles 26 0: the lambda = 21 sigma mode grows from the 1 % initial noise by ~4 orders of
+magnitude in <psi^2>; the step collapses at cycle ~28, when the stripes are large) from the same initial
+condition for every variant, and reports against the reference variant, from /series and /fields/zcm:
+    err_psi (growth)  = max over cycles >= --psi_from of |<psi^2>/<psi^2>_ref - 1|
+    err_psi (last)    = |<psi^2>/<psi^2>_ref - 1| at the last cycle
+    rate              = growth rate of log <psi^2> per cycle, fitted over the last 10 cycles
+    err z_cm(x, y)    = max over cycles and columns of |z_cm - z_cm,ref| (sigma, at the sample phase)
+    err <z_cm>        = max over cycles of |mean z_cm - ref| (sigma)
+with wall seconds, steps and RHS evaluations (steps x stages) per cycle, and the raw positivity failures
+(n <= 0 or E < kinetic energy before the floors reset the cell) per cell update.
 
 Options: --exe (default build/continuum/bin/shaker-continuum), --out (scratch dir), --cycles T A
 (transient, averaged), --phases P, --gamma, --extra "options for every run", --keep (reuse results).
@@ -70,23 +84,111 @@ STUDIES = {
 }
 
 
-def run(exe, scene, out, opts, cycles, phases, gamma, extra, keep):
+# Time schemes on a growing stripe pattern: the pattern-forming sensitivity setting nu_t = 0.60 (docs/continuum.md
+# "Onset"), where the lambda = 21 sigma mode grows at Gamma = 1.9. Cooling fraction f = 0.2 is the default; the
+# "f/2" variants also halve the cooling limit, which decides most steps in this box, so that all step limits halve.
+PSI_STUDIES = {
+    # name: (variants, reference label, scene, options of every run, Gamma, (transient, averaged) cycles)
+    "scheme_psi": ([("euler C=0.8", "-cont_scheme euler -cont_cfl 0.8"),
+                    ("euler C=0.4", "-cont_scheme euler -cont_cfl 0.4"),
+                    ("euler C=0.4 f=0.1", "-cont_scheme euler -cont_cfl 0.4 -cont_cooling_fraction 0.1"),
+                    ("euler C=0.2 f=0.05", "-cont_scheme euler -cont_cfl 0.2 -cont_cooling_fraction 0.05"),
+                    ("euler C=0.1 f=0.025", "-cont_scheme euler -cont_cfl 0.1 -cont_cooling_fraction 0.025"),
+                    ("ssp2 C=0.9", "-cont_scheme ssp2 -cont_cfl 0.9"),
+                    ("ssp2 C=0.8", "-cont_scheme ssp2 -cont_cfl 0.8"),
+                    ("ssp2 C=0.8 f=0.1", "-cont_scheme ssp2 -cont_cfl 0.8 -cont_cooling_fraction 0.1"),
+                    ("ssp2 C=0.4", "-cont_scheme ssp2 -cont_cfl 0.4"),
+                    ("ssp2 C=0.4 f=0.1", "-cont_scheme ssp2 -cont_cfl 0.4 -cont_cooling_fraction 0.1"),
+                    ("ssp3 C=1.6", "-cont_scheme ssp3 -cont_cfl 1.6"),
+                    ("ssp3 C=1.0", "-cont_scheme ssp3 -cont_cfl 1.0"),
+                    ("ssp3 C=1.6 f=0.1", "-cont_scheme ssp3 -cont_cfl 1.6 -cont_cooling_fraction 0.1"),
+                    ("ssp3 C=1.0 f=0.1", "-cont_scheme ssp3 -cont_cfl 1.0 -cont_cooling_fraction 0.1"),
+                    ("ssp3 C=0.2 f=0.02", "-cont_scheme ssp3 -cont_cfl 0.2 -cont_cooling_fraction 0.02"),
+                    ("ref ssp3 C=0.1 f=0.01", "-cont_scheme ssp3 -cont_cfl 0.1 -cont_cooling_fraction 0.01")],
+                   "ref ssp3 C=0.1 f=0.01", "scenes/paper-42-onset.yaml",
+                   "-ly 6 -cont_height 40 -cont_dz 0.5 -cont_nu_transport 0.60 -seed 1", 1.9, (26, 0)),
+}
+STAGES = {"euler": 1, "ssp2": 2, "ssp3": 4}
+
+
+def run(exe, scene, out, opts, cycles, phases, gamma, extra, keep, reader=None):
+    reader = reader or read
     res = os.path.join(out, "results.h5")
     if keep and os.path.exists(res):
         with h5py.File(res, "r") as f:
-            return read(f)
+            return reader(f)
     cmd = [exe, "-options_file_yaml", scene, "-output", out, "-transient_cycles", str(cycles[0]),
            "-average_cycles", str(cycles[1]), "-cont_profile_phases", str(phases), "-gamma", str(gamma),
            "-progress_interval", "1e9", "-cont_checkpoint_every", "0"] + shlex.split(extra) + shlex.split(opts)
+    os.makedirs(out, exist_ok=True)
     t0 = time.time()
     p = subprocess.run(cmd, capture_output=True, text=True)
     wall = time.time() - t0
+    with open(os.path.join(out, "log.txt"), "w") as log:
+        log.write(" ".join(cmd) + "\n" + p.stdout + p.stderr)
     if p.returncode != 0:
         print("FAILED:", " ".join(cmd), "\n", p.stdout[-2000:], p.stderr[-2000:], file=sys.stderr)
         return None
     with h5py.File(res, "a") as f:
         f.require_group("study").attrs["wall"] = wall
-        return read(f)
+        return reader(f)
+
+
+def read_psi(f):
+    """Per cycle: <psi^2>, mean z_cm, z_cm(x, y) at the sample phase; cost per cycle."""
+    s = f["series"]
+    cyc = s["cycle"][:]
+    g = f["fields/zcm"]
+    zcm = {int(round(float(g[k].attrs.get("cycle", int(k))))): g[k][:] for k in g}
+    n = float(len(cyc))
+    c = f["config"].attrs
+    cells = (c["lx"] / c["cont_dx"]) * (c["ly"] / c["cont_dx"]) * (c["cont_height"] / c["cont_dz"])
+    steps = float(f["summary"].attrs.get("steps", np.nan))
+    return {"cycle": cyc, "psi2": s["psi2"][:], "mean": s["mean"][:], "zcm": zcm,
+            "negative": float(s["negative_cells"][-1]) / (steps * cells),  # the series column is a running total
+            "steps": steps / n,
+            "wall": float(f["study"].attrs["wall"]) / n if "study" in f else np.nan}
+
+
+def psi_study(a):
+    variants, ref, scene, base, gamma, cycles = PSI_STUDIES[a.study]
+    scene = a.scene or os.path.join(ROOT, scene)
+    gamma = a.gamma if a.gamma is not None else gamma
+    cycles = a.cycles or cycles
+    extra = (base + " " + a.extra).strip()
+    results = {}
+    for label, opts in variants:
+        d = os.path.join(a.out, a.study, "".join(c if c.isalnum() else "_" for c in label))
+        results[label] = run(a.exe, scene, d, opts, cycles, a.phases, gamma, extra, a.keep, read_psi)
+    r0 = results.get(ref)
+    print(f"\nstudy {a.study}: {os.path.relpath(scene, ROOT)} `{extra}`, Gamma = {gamma}, {cycles[0]} cycles, "
+          f"reference '{ref}'; <psi^2> errors over cycles >= {a.psi_from}\n")
+    print("| variant | options | max rel err <psi^2> (growth) | rel err <psi^2> (last cycle) | growth rate of "
+          "<psi^2> /cycle (last 10) | max abs err z_cm(x, y) (sigma) | max abs err <z_cm> (sigma) | s / cycle | "
+          "steps / cycle | RHS evals / cycle | raw negatives / cell update |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for label, opts in variants:
+        r = results[label]
+        if r is None:
+            print(f"| {label} | `{opts}` | failed | | | | | | | | |")
+            continue
+        scheme = shlex.split(opts)[shlex.split(opts).index("-cont_scheme") + 1] if "-cont_scheme" in opts else "ssp2"
+        last = r["cycle"][-10:]
+        rate = np.polyfit(last, np.log(np.maximum(r["psi2"][-10:], 1e-300)), 1)[0]
+        if r0 is not None and label != ref:
+            n = min(len(r["cycle"]), len(r0["cycle"]))
+            sel = r["cycle"][:n] >= a.psi_from
+            rel = np.abs(r["psi2"][:n] / r0["psi2"][:n] - 1)
+            ep, el = f"{np.max(rel[sel]):.2e}", f"{rel[n - 1]:.2e}"
+            em = f"{np.max(np.abs(r['mean'][:n] - r0['mean'][:n])):.2e}"
+            common = sorted(set(r["zcm"]) & set(r0["zcm"]))
+            ez = f"{max(np.max(np.abs(r['zcm'][c] - r0['zcm'][c])) for c in common):.2e}" if common else "n/a"
+        else:
+            ep = el = em = ez = "(ref)"
+        print(f"| {label} | `{opts}` | {ep} | {el} | {rate:+.4f} | {ez} | {em} | {r['wall']:.3g} | "
+              f"{r['steps']:.0f} | {r['steps'] * STAGES[scheme]:.0f} | {r['negative']:.1e} |")
+    if r0 is not None:
+        print("\nreference <psi^2> per cycle:", " ".join(f"{int(c)}:{p:.3e}" for c, p in zip(r0["cycle"], r0["psi2"])))
 
 
 def read(f):
@@ -100,18 +202,26 @@ def read(f):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--study", default="dz", choices=list(STUDIES) + ["custom"])
+    ap.add_argument("--study", default="dz", choices=list(STUDIES) + list(PSI_STUDIES) + ["custom"])
     ap.add_argument("--variants", nargs="*", default=[])
     ap.add_argument("--reference", default=None)
     ap.add_argument("--exe", default=os.path.join(ROOT, "build/continuum/bin/shaker-continuum"))
-    ap.add_argument("--scene", default=os.path.join(ROOT, "scenes/paper-uniform-profiles.yaml"))
+    ap.add_argument("--scene", default=None, help="default scenes/paper-uniform-profiles.yaml (scheme_psi: its own)")
     ap.add_argument("--out", default="/tmp/continuum-study")
-    ap.add_argument("--cycles", nargs=2, type=int, default=[15, 5])
+    ap.add_argument("--cycles", nargs=2, type=int, default=None, help="default 15 5 (scheme_psi: 26 0)")
     ap.add_argument("--phases", type=int, default=32)
-    ap.add_argument("--gamma", type=float, default=2.2)
+    ap.add_argument("--gamma", type=float, default=None, help="default 2.2 (scheme_psi: 1.9)")
+    ap.add_argument("--psi_from", type=int, default=6, help="scheme_psi: first cycle of the <psi^2> error "
+                    "(after the decay of the initial grid-scale noise)")
     ap.add_argument("--extra", default="")
     ap.add_argument("--keep", action="store_true")
     a = ap.parse_args()
+    if a.study in PSI_STUDIES:
+        psi_study(a)
+        return
+    a.scene = a.scene or os.path.join(ROOT, "scenes/paper-uniform-profiles.yaml")
+    a.cycles = a.cycles or [15, 5]
+    a.gamma = 2.2 if a.gamma is None else a.gamma
     if a.study == "custom":
         variants = [tuple(v.split(":", 1)) for v in a.variants]
         ref = a.reference or variants[-1][0]
