@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/units.hpp"
 #include "md/collision.hpp"
 
 namespace md {
@@ -62,13 +63,13 @@ void Engine::set_particles(std::span<const Vec3> r, std::span<const Vec3> v, dou
     p.t = t;
     p.next = -1;
     p.img[0] = p.img[1] = p.img[2] = 0;
+    p.frozen = 0;
     m_cell[i] = m_grid.cell_of(p.x, p.y, p.z);
     m_id[i] = i;
   }
   for (std::size_t i = n; i-- > 0;) link(static_cast<int>(i), m_cell[i]);  // lists in index order
   index_ids();
-  for (std::size_t i = 0; i < n; ++i) {
-  }
+  m_n_frozen = 0;
   m_now = t;
 }
 
@@ -130,13 +131,15 @@ void Engine::restore(std::span<const ParticleRecord> records) {
   m_cell.assign(n, 0);
   m_prev.assign(n, -1);
   m_id.resize(n);
+  m_n_frozen = 0;
   double latest = -1e300;
   for (std::size_t i = 0; i < n; ++i) {
     const ParticleRecord& q = records[i];
     if (q.id != i) throw core::Error("md: checkpoint particles are not in id order", false);
     // (stored in id order; the driver may reorder() afterwards)
     Particle& p = m_p[i];
-    p = Particle{q.x, q.y, q.z, q.vx, q.vy, q.vz, q.t, -1, {q.img[0], q.img[1], q.img[2]}, 0};
+    p = Particle{q.x, q.y, q.z, q.vx, q.vy, q.vz, q.t, -1, {q.img[0], q.img[1], q.img[2]}, q.frozen};
+    if (q.frozen) ++m_n_frozen;
     m_count[i] = q.count;
     m_cell[i] = q.cell;
     m_id[i] = q.id;
@@ -157,6 +160,7 @@ std::vector<ParticleRecord> Engine::records() const {
     q.count = m_count[i];
     q.cell = m_cell[i];
     for (int a = 0; a < 3; ++a) q.img[a] = p.img[a];
+    q.frozen = p.frozen;
   }
   return out;
 }
@@ -164,6 +168,7 @@ std::vector<ParticleRecord> Engine::records() const {
 void Engine::start(double now) {
   m_now = now;
   m_last_event = now;
+  m_frozen_since = now;  // the plate's work on riding particles is accounted up to here
   const int n = static_cast<int>(m_p.size());
   m_event.assign(n, Event{});
   m_wall.assign(n, Wall{});
@@ -213,6 +218,10 @@ void Engine::compute_wall(int i) {
   // is (they collide with a neighbour first). The bound: h = z - 1/2 - z_p has h'' >= -(g + A w^2),
   // so h > 0 before the root of h0 + h1 tau - (g + A w^2) tau^2 / 2; and the plate is never above 2A.
   Wall w;
+  if (m_p[i].frozen) {  // rides the plate: no plate or ceiling contact, only the detachment
+    m_wall[i] = Wall{detach_time(m_p[i].t), EventType::detach};
+    return;
+  }
   if (m_cfg.bottom == Bottom::plate) {
     const Particle& p = m_p[i];
     const Plate& pl = m_cfg.plate;
@@ -258,6 +267,7 @@ void Engine::exact_plate(int i) {
 }
 
 double Engine::crossing(int i, std::uint8_t& dir) const {
+  if (m_p[i].frozen) return ride_crossing(i, dir);
   const Particle& p = m_p[i];
   int ix, iy, iz;
   m_grid.decode(m_cell[i], ix, iy, iz);
@@ -322,6 +332,8 @@ std::uint64_t Engine::tie_key(int i, const Event& e) const {
     case EventType::cross:
     case EventType::plate_bound:
       return single_key(2, m_id[i]);
+    case EventType::detach:
+      return single_key(0, 0);  // all riding particles detach at once: the first one found does it
     default:
       return single_key(3, m_id[i]);
   }
@@ -386,10 +398,17 @@ void Engine::predict(int i) {
     for (int j = nb[k].head; j >= 0;) {
       const Particle& q = m_p[j];
       if (q.next >= 0) __builtin_prefetch(&m_p[q.next]);
-      if (j != i) {
+      if (j != i && !(p.frozen & q.frozen)) {  // two riding particles never collide
         const int nx_ = sx - q.img[0] + imx, ny_ = sy - q.img[1] + imy, nz_ = sz - q.img[2] + imz;
-        const double t = (nx_ | ny_ | nz_) == 0 ? pair_time(p, q, 0.0, 0.0, 0.0, best.time)
-                                                : pair_time(p, q, nx_ * m_lx, ny_ * m_ly, nz_ * m_lz, best.time);
+        double t;
+        if (p.frozen | q.frozen) {
+          // (b - a) + s with a the free one: s as for (p, q) when q rides, reversed when p does.
+          t = q.frozen ? ride_pair_time(p, q, nx_ * m_lx, ny_ * m_ly, nz_ * m_lz, best.time)
+                       : ride_pair_time(q, p, -nx_ * m_lx, -ny_ * m_ly, -nz_ * m_lz, best.time);
+        } else {
+          t = (nx_ | ny_ | nz_) == 0 ? pair_time(p, q, 0.0, 0.0, 0.0, best.time)
+                                     : pair_time(p, q, nx_ * m_lx, ny_ * m_ly, nz_ * m_lz, best.time);
+        }
         if (t < best.time) {
           best.time = t;
           best.type = EventType::pair;
@@ -423,6 +442,13 @@ void Engine::predict(int i) {
 
 void Engine::bring_to_now(int i) {
   Particle& p = m_p[i];
+  if (p.frozen) {
+    p.z = ride_z(p, m_now);
+    p.vx = p.vy = 0;
+    p.vz = m_cfg.plate.v(m_now);
+    p.t = m_now;
+    return;
+  }
   const double dt = m_now - p.t;
   p.x = (p.x + p.vx * dt) - static_cast<double>(p.img[0]) * m_lx;
   p.y = (p.y + p.vy * dt) - static_cast<double>(p.img[1]) * m_ly;
@@ -486,6 +512,20 @@ void Engine::do_wall(int i, EventType type) {
   if (elastic) ++m_stats.tc_elastic;
   const double e = elastic ? 1.0 : m_cfg.wall(u);
   WallResult w = collide_wall(p.vz, V, e, normal);
+  // Speeds relative to the plate on arrival and on departure: either below v_freeze makes it ride (a
+  // slow arrival too: the TC rule may have made this contact elastic).
+  const double vh2 = p.vx * p.vx + p.vy * p.vy;
+  if (type == EventType::plate &&
+      may_freeze(std::sqrt(std::min((p.vz - V) * (p.vz - V), (w.vz - V) * (w.vz - V)) + vh2))) {
+    // Rides the plate from now on: the plate takes the particle's whole relative velocity (its
+    // horizontal part too: counted as dissipated, like the vertical).
+    m_tally.plate_work += (V - p.vz) * V;
+    m_tally.plate_dissipated += 0.5 * ((p.vz - V) * (p.vz - V) + p.vx * p.vx + p.vy * p.vy);
+    m_tally.plate_impulse += V - p.vz;
+    ++m_count[i];
+    freeze(i);
+    return;
+  }
   if (type == EventType::plate && m_cfg.v_rest > 0 && !(w.vz - V >= m_cfg.v_rest)) {
     // Resting contact: leave at v_rest relative to the plate (also when round-off made the particle
     // arrive without approaching, which would otherwise be found again at once).
@@ -572,12 +612,18 @@ void Engine::advance_to(double t_end) {
           predict(i);
           break;
         }
-        do_pair(i, j);
+        if (m_p[i].frozen | m_p[j].frozen)
+          do_pair_riding(i, j);
+        else
+          do_pair(i, j);
         if (m_cfg.validate) check_event(i, j);
         predict(i);
         predict(j);
         break;
       }
+      case EventType::detach:
+        detach_all();
+        break;
       case EventType::plate:
       case EventType::ceiling:
         do_wall(i, ev.type);
@@ -598,6 +644,7 @@ void Engine::advance_to(double t_end) {
     }
   }
   m_now = t_end;
+  settle_riding(t_end);
 }
 
 void Engine::step(std::uint64_t n) {
@@ -609,10 +656,222 @@ void Engine::step(std::uint64_t n) {
 }
 
 // ---------------------------------------------------------------------------------------------------
+// Riding the plate (v_freeze > 0; docs/md.md "Resting contact").
+//
+// A riding particle moves rigidly with the plate: stored (x, y, z) at its stamp t, at t' it is at
+// (x, y, z + z_p(t') - z_p(t)) with velocity z_p'(t'). Its stamp changes only at real events (the
+// freeze, a detachment), so every prediction stays a pure function of the stored states. It has no
+// plate or ceiling contact and never meets another riding particle; it crosses cell levels in z with
+// the plate (closed form), and a free particle meets it as it would meet a moving wall of spherical
+// shape (ride_pair_time). All riding particles fly off together when the plate's acceleration falls to
+// -g (phase asin(1/Gamma)), with the plate's velocity: from then on they move on one common parabola,
+// so they have no relative motion and no contact among themselves until something hits them.
+
+bool Engine::may_freeze(double speed) const {
+  // Only while the plate pushes (a_p > -g): at a_p <= -g a particle at rest on it would leave it.
+  return m_cfg.v_freeze > 0 && m_cfg.bottom == Bottom::plate && speed < m_cfg.v_freeze && m_cfg.plate.a(m_now) > -m_g;
+}
+
+void Engine::settle_riding(double t) {
+  // The plate's work and impulse on the riding particles since m_frozen_since: each has the plate's
+  // kinetic and potential energy change, V^2/2 + g z_p, and momentum change V + g t.
+  if (m_n_frozen > 0 && t > m_frozen_since) {
+    const Plate& pl = m_cfg.plate;
+    const double v0 = pl.v(m_frozen_since), v1 = pl.v(t);
+    const double n = static_cast<double>(m_n_frozen);
+    m_tally.plate_work += n * ((0.5 * v1 * v1 + m_g * pl.z(t)) - (0.5 * v0 * v0 + m_g * pl.z(m_frozen_since)));
+    m_tally.plate_impulse += n * ((v1 - v0) + m_g * (t - m_frozen_since));
+  }
+  m_frozen_since = t;
+}
+
+void Engine::freeze(int i) {
+  // The caller has brought the particle to now and accounted the velocity change.
+  settle_riding(m_now);
+  Particle& p = m_p[i];
+  p.vx = p.vy = 0;
+  p.vz = m_cfg.plate.v(m_now);
+  p.t = m_now;
+  p.frozen = 1;
+  ++m_n_frozen;
+  ++m_stats.freezes;
+  compute_wall(i);
+}
+
+double Engine::detach_time(double after) const {
+  const Plate& pl = m_cfg.plate;
+  if (pl.motion() == PlateMotion::fixed) return never;
+  const double gamma = pl.amplitude() * pl.omega() * pl.omega() / m_g;
+  if (!(gamma > 1)) return never;               // the plate never decelerates faster than g
+  const double theta = std::asin(1.0 / gamma);  // a_p = -A w^2 sin(theta) = -g, decreasing
+  const double T = pl.period();
+  double t = std::floor(after / T) * T + theta / pl.omega();
+  if (!(t > after)) t += T;
+  return t;
+}
+
+void Engine::detach_all() {
+  settle_riding(m_now);
+  std::vector<int>& freed = m_freed;
+  freed.clear();
+  for (std::size_t k = 0; k < m_p.size(); ++k) {
+    if (!m_p[k].frozen) continue;
+    bring_to_now(static_cast<int>(k));  // on the plate's trajectory up to now: position and velocity now
+    m_p[k].frozen = 0;
+    ++m_count[k];
+    freed.push_back(static_cast<int>(k));
+  }
+  m_n_frozen = 0;
+  ++m_stats.detaches;
+  for (const int k : freed) compute_wall(k);
+  for (const int k : freed) predict(k);
+}
+
+double Engine::ride_crossing(int i, std::uint8_t& dir) const {
+  // z(t) = z0 + z_p(t) - z_p(t0) reaches a cell level L when z_p(t) = L - z0 + z_p(t0), i.e.
+  // sin(phase) = s: rising at phase asin(s), falling at pi - asin(s); |s| >= 1: never (at most touched
+  // at a turning point).
+  const Particle& p = m_p[i];
+  const Plate& pl = m_cfg.plate;
+  if (pl.motion() == PlateMotion::fixed) return never;
+  int ix, iy, iz;
+  m_grid.decode(m_cell[i], ix, iy, iz);
+  const double T = pl.period(), w = pl.omega(), base = pl.z(p.t) - p.z;
+  double best = never;
+  auto next_at_phase = [&](double theta) {
+    double t = std::floor(m_now / T) * T + theta / w;
+    if (!(t > m_now)) t += T;
+    return t;
+  };
+  if (iz + 1 < m_grid.nz()) {
+    const double s = (m_grid.bz(iz + 1) + base) / pl.amplitude() - 1.0;
+    if (s > -1 && s < 1) {
+      double theta = std::asin(s);
+      if (theta < 0) theta += 2 * core::pi;
+      const double t = next_at_phase(theta);
+      if (t < best) best = t, dir = 5;
+    }
+  }
+  if (iz > 0) {
+    const double s = (m_grid.bz(iz) + base) / pl.amplitude() - 1.0;
+    if (s > -1 && s < 1) {
+      const double t = next_at_phase(core::pi - std::asin(s));
+      if (t < best) best = t, dir = 4;
+    }
+  }
+  return best;
+}
+
+double Engine::ride_pair_time(const Particle& a, const Particle& b, double sx, double sy, double sz, double limit) {
+  // First contact of the free particle a with the riding particle b (image shift s added to b), as a
+  // pure function of their states. f(t) = |h(t)|^2 + u(t)^2 - 1 with h the horizontal separation
+  // (linear in t) and u = z_b - z_a (the plate's sinusoid minus a's parabola): |u''| <= g + A w^2 = M.
+  // From a time with f > 0 the search steps to the first root of the lower bound
+  // f + f' s - K s^2 / 2 (K >= |f''| on the step), so it never steps over a contact, and converges
+  // like Newton's method from the safe side; it stops at f <= 1e-12 (a gap below 1e-12 sigma) while
+  // approaching. Searched only while the horizontal separation is below sigma, before `limit` and
+  // before a reaches z = 1/2 (where it would have met the plate's lowest point).
+  ++m_stats.ride_searches;
+  const Plate& pl = m_cfg.plate;
+  const double g = m_g;
+  const double t0 = std::max(a.t, b.t);
+  const double da = t0 - a.t;
+  const double ax = a.x + a.vx * da, ay = a.y + a.vy * da;
+  const double hx0 = b.x + sx - ax, hy0 = b.y + sy - ay, wx = -a.vx, wy = -a.vy;
+  const double zb_off = b.z - pl.z(b.t) + sz;  // z_b(t) = zb_off + z_p(t)
+  // Horizontal window [t0 + tau1, t0 + tau2] where |h| <= 1.
+  const double ww = wx * wx + wy * wy, hw = hx0 * wx + hy0 * wy, hh = hx0 * hx0 + hy0 * hy0;
+  double tau1 = 0, tau2 = never;
+  if (ww > 0) {
+    const double disc = hw * hw - ww * (hh - 1.0);
+    if (disc < 0) return never;
+    const double sq = std::sqrt(disc);
+    tau2 = (-hw + sq) / ww;
+    if (tau2 < 0) return never;
+    tau1 = std::max(0.0, (-hw - sq) / ww);
+  } else if (hh > 1.0) {
+    return never;
+  }
+  // a at z = 1/2 (the plate's lowest contact height) ends the search.
+  const double za0 = a.z + a.vz * da - 0.5 * g * da * da, va0 = a.vz - g * da;
+  const double t_low = t0 + (va0 + std::sqrt(std::max(0.0, va0 * va0 + 2.0 * g * (za0 - 0.5)))) / g;
+  const double t_end = std::min({limit, t0 + tau2, t_low});
+  const double M = g + pl.amplitude() * pl.omega() * pl.omega();
+  const double ride_floor = ride_rest_speed();  // df = 2 |r| x the receding normal speed
+  double t = t0 + tau1;
+  for (int it = 0; it < 1000000; ++it) {
+    if (!(t <= t_end)) return never;
+    ++m_stats.ride_steps;
+    const double tau = t - t0;
+    const double hx = hx0 + wx * tau, hy = hy0 + wy * tau;
+    const double u = zb_off + pl.z(t) - (za0 + va0 * tau - 0.5 * g * tau * tau);
+    const double du = pl.v(t) - (va0 - g * tau);
+    const double f = hx * hx + hy * hy + u * u - 1.0;
+    const double df = 2.0 * (hx * wx + hy * wy + u * du);
+    // Touching and approaching, or receding slower than half the floor speed that a contact with a
+    // riding particle leaves at (do_pair_riding): contact now. (A slower recession is a sliding or
+    // resting contact; searching on would take ulp-sized steps.)
+    if (f <= 1e-12 && df <= ride_floor) return t;
+    const double S = std::max(1e-3, std::min(0.05, t_end - t));  // step cap for the curvature bound
+    const double U1 = std::fabs(du) + M * S, U0 = std::fabs(u) + U1 * S;
+    const double K = 2.0 * ww + 2.0 * U1 * U1 + 2.0 * U0 * M;
+    // First root of f + df s - K s^2 / 2 (f > 0, or touching and receding).
+    double step = (df + std::sqrt(std::max(0.0, df * df + 2.0 * K * f))) / K;
+    if (step > S) step = S;
+    const double tn = t + step;
+    if (!(tn > t)) return t;  // the step fell below one ulp of t: the contact is at t to round-off
+    t = tn;
+  }
+  throw core::Error("md: the contact search of a free with a riding particle did not converge", false);
+}
+
+void Engine::do_pair_riding(int i, int j) {
+  // The riding particle is part of the plate (infinite mass, velocity V z-hat): the free one is
+  // reflected as off a moving wall, with the pair restitution law (and the TC rule on its own stamp);
+  // the impulse goes to the plate (work J.V, dissipation (1 - e^2) u_n^2 / 2). If it then moves slower
+  // than v_freeze relative to the plate, it rides too.
+  const int fi = m_p[i].frozen ? j : i, ri = m_p[i].frozen ? i : j;
+  Particle& a = m_p[fi];
+  const double ta = a.t;
+  bring_to_now(fi);
+  const Particle& b = m_p[ri];
+  const double V = m_cfg.plate.v(m_now);
+  Vec3 r{b.x - a.x, b.y - a.y, ride_z(b, m_now) - a.z};
+  r.x = min_image(r.x, m_lx);
+  r.y = min_image(r.y, m_ly);
+  const Vec3 n = (1.0 / norm(r)) * r;
+  const Vec3 va{a.vx, a.vy, a.vz};
+  const Vec3 u{va.x, va.y, va.z - V};  // relative to the plate
+  const double un = dot(u, n);         // > 0: approaching (a moves towards b along n)
+  // Normal relative velocity afterwards: -e un, but receding at least at the floor speed (the rest
+  // rule of the plate, for contacts with riding particles: a sliding or resting contact, un <= 0 or
+  // tiny, leaves at that speed instead of being found again at once).
+  double un_after = un > 0 ? -restitution_pair(un, ta, -1e300) * un : un;
+  if (un_after > -ride_rest_speed()) un_after = -ride_rest_speed(), ++m_stats.rests;
+  const Vec3 vnew = va + (un_after - un) * n;
+  const Vec3 unew{vnew.x, vnew.y, vnew.z - V};
+  m_tally.pair_dissipated += 0.5 * (dot(u, u) - dot(unew, unew));
+  m_tally.plate_work += (vnew.z - va.z) * V;
+  m_tally.plate_impulse += vnew.z - va.z;
+  ++m_stats.pair;
+  ++m_count[fi];
+  if (may_freeze(std::min(norm(u), norm(unew)))) {  // slow on arrival or on departure, as at the plate
+    m_tally.pair_dissipated += 0.5 * dot(unew, unew);
+    m_tally.plate_work += (V - vnew.z) * V;
+    m_tally.plate_impulse += V - vnew.z;
+    freeze(fi);
+    return;
+  }
+  a.vx = vnew.x, a.vy = vnew.y, a.vz = vnew.z;
+  compute_wall(fi);
+}
+
+// ---------------------------------------------------------------------------------------------------
 // Queries and checks.
 
 Vec3 Engine::position(std::size_t i, double t) const {
   const Particle& p = m_p[i];
+  if (p.frozen) return {p.x, p.y, ride_z(p, t)};
   const double dt = t - p.t;
   return {(p.x + p.vx * dt) - static_cast<double>(p.img[0]) * m_lx,
           (p.y + p.vy * dt) - static_cast<double>(p.img[1]) * m_ly,
@@ -621,6 +880,7 @@ Vec3 Engine::position(std::size_t i, double t) const {
 
 Vec3 Engine::velocity(std::size_t i, double t) const {
   const Particle& p = m_p[i];
+  if (p.frozen) return {0.0, 0.0, m_cfg.plate.v(t)};
   return {p.vx, p.vy, p.vz - m_g * (t - p.t)};
 }
 

@@ -43,6 +43,7 @@
 //
 // Parallel extension (later): the engine advances one subdomain; today one rank owns every cell and
 // the periodic images are reached by image shifts. Physics never touches MPI.
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -71,6 +72,11 @@ struct EngineConfig {
   // Resting contact (Zeno cure at the plate): a plate contact whose plate-relative rebound speed would be
   // below v_rest leaves the plate at v_rest relative to it (0: off).
   double v_rest = 0;
+  // Riding the plate (the resting layer without its Zeno cost; docs/md.md "Resting contact"): a contact
+  // with the plate, or with a particle that rides it, that leaves a particle slower than v_freeze
+  // relative to the plate (all components) while the plate's acceleration is above -g, makes it ride the
+  // plate rigidly until the plate's deceleration exceeds g (0: off).
+  double v_freeze = 0;
   // Smallest cell edge [sigma]. Cells are half-open, so particles in cells that are not neighbours are
   // farther apart than sigma; a particle misplaced by a few ulp is caught by the overlap rule.
   double min_cell = 1.0 + 1e-6;
@@ -81,7 +87,16 @@ struct EngineConfig {
 
 // plate_bound: a guaranteed lower bound of the plate contact time; when it is a particle's earliest
 // event the exact contact is computed then (bookkeeping: it changes no trajectory).
-enum class EventType : std::uint8_t { none = 0, pair = 1, plate = 2, ceiling = 3, cross = 4, plate_bound = 5 };
+// detach: the plate's deceleration reaches g, every riding particle flies off (one event for all).
+enum class EventType : std::uint8_t {
+  none = 0,
+  pair = 1,
+  plate = 2,
+  ceiling = 3,
+  cross = 4,
+  plate_bound = 5,
+  detach = 6
+};
 
 // Counts of processed events since construction (or restore).
 struct EventCounters {
@@ -93,6 +108,9 @@ struct EventCounters {
   std::uint64_t clamped = 0;       // predictions earlier than now (round-off), executed now
   std::uint64_t plate_solves = 0;  // exact plate-contact searches (the rest were deferred by the bound)
   std::uint64_t bound_events = 0;  // plate-bound events that led to an exact search
+  std::uint64_t freezes = 0;       // particles that started to ride the plate
+  std::uint64_t detaches = 0;      // detach events (all riding particles fly off)
+  std::uint64_t ride_searches = 0, ride_steps = 0;  // contact searches of a free with a riding particle, their steps
   std::uint64_t total() const { return pair + plate + ceiling + cross + stale + bound_events; }
 };
 
@@ -113,6 +131,7 @@ struct ParticleRecord {
   std::uint32_t count = 0;                                    // real events so far
   std::int32_t cell = 0;
   std::int8_t img[3] = {0, 0, 0};  // periodic crossings since the stamp
+  std::uint8_t frozen = 0;         // 1: rides the plate since t (z = z + z_p(t') - z_p(t), v = z_p'(t'))
 };
 
 struct StateCheck {
@@ -168,6 +187,8 @@ class Engine {
   // the transient local order), so their round-off does not depend on the indexing.
   std::size_t local(std::uint64_t id) const { return m_local[id]; }
   double stamp(std::size_t i) const { return m_p[i].t; }
+  bool riding(std::size_t i) const { return m_p[i].frozen != 0; }
+  std::size_t riding_count() const { return m_n_frozen; }
   std::uint32_t collisions_of(std::size_t i) const { return m_count[i]; }
 
   // Sums over particles at time t >= every stamp, in global id order.
@@ -185,7 +206,7 @@ class Engine {
     double x, y, z, vx, vy, vz, t;  // state at the last real event, in the stamp frame
     std::int32_t next;              // next particle in the same cell (-1: last)
     std::int8_t img[3];             // periodic-boundary crossings since the stamp (image count)
-    std::uint8_t pad;
+    std::uint8_t frozen;            // rides the plate: (x, y, z) at t, then z + z_p(t') - z_p(t)
   };
   struct Event {
     double time = never;
@@ -207,6 +228,18 @@ class Engine {
   [[gnu::always_inline]] inline double pair_time(const Particle& a, const Particle& b, double sx, double sy, double sz,
                                                  double limit) const;
   void bring_to_now(int i);
+  // Riding particles (v_freeze > 0).
+  double ride_z(const Particle& p, double t) const { return p.z + (m_cfg.plate.z(t) - m_cfg.plate.z(p.t)); }
+  double ride_pair_time(const Particle& a, const Particle& b, double sx, double sy, double sz, double limit);
+  double ride_crossing(int i, std::uint8_t& dir) const;
+  double detach_time(double after) const;
+  bool may_freeze(double speed) const;
+  // Floor of the receding normal speed after a contact with a riding particle: v_rest, or 1e-6 if off.
+  double ride_rest_speed() const { return std::max(m_cfg.v_rest, 1e-6); }
+  void freeze(int i);
+  void settle_riding(double t);
+  void detach_all();
+  void do_pair_riding(int i, int j);
   void do_pair(int i, int j);
   void link(int i, int c);
   void unlink(int i, int c);
@@ -229,9 +262,12 @@ class Engine {
   std::vector<std::uint64_t> m_id;
   std::vector<std::uint32_t> m_local;  // global id -> local index
   std::vector<std::uint32_t> m_order;  // reorder() scratch
+  std::vector<int> m_freed;            // detach_all() scratch
   EventQueue m_queue;
   double m_now = 0;
   double m_last_event = -1e300;
+  std::size_t m_n_frozen = 0;  // riding particles
+  double m_frozen_since = 0;   // the plate's work on them is in m_tally up to this time
   EventCounters m_stats;
   EnergyTally m_tally;
 };

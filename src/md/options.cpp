@@ -24,6 +24,11 @@ const core::ParamTable& param_table() {
               "resting contact: a plate contact whose plate-relative rebound speed would be below this leaves "
               "at this speed (micro-hops instead of a Zeno sequence; 0 = off, not for resting layers)",
               Range::nonnegative(0.1))
+        .real("freeze_speed", 1e-2, "sqrt(g sigma)",
+              "riding the plate: a contact with the plate or with a riding particle that leaves a particle slower "
+              "than this relative to the plate (while the plate pushes, a_p > -g) makes it ride the plate rigidly "
+              "until the plate decelerates faster than g (resting layers without their Zeno cost; 0 = off)",
+              Range::nonnegative(0.1))
         .real("tc", 1e-5, "sqrt(sigma/g)",
               "TC rule (Luding-McNamara): a collision within tc of a particle's previous collision is elastic; "
               "stops the rare quasi-collapse of a cluster that e(v) -> 1 leaves at tiny gaps (0 = off, the paper's "
@@ -91,6 +96,7 @@ Settings Settings::from_config(const core::Config& cfg, const core::Scene& scene
     e.wall = Restitution{pl == "constant" ? RestitutionLaw::constant : RestitutionLaw::bizon,
                          cfg.real("md_plate_restitution")};
   e.v_rest = cfg.real("md_rest_speed");
+  e.v_freeze = cfg.real("md_freeze_speed");
   e.tc = cfg.real("md_tc");
   e.validate = cfg.boolean("md_validate");
   e.queue = cfg.text("md_queue") == "calendar" ? QueueKind::calendar : QueueKind::tournament;

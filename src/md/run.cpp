@@ -55,8 +55,10 @@ void mean_and_sem(const std::vector<double>& v, double& mean, double& sem) {
 // Counters and tallies as flat arrays (checkpoints) and their sums.
 constexpr int n_counters = 10;
 std::vector<double> counters_vec(const EventCounters& c) {
-  return {double(c.pair),       double(c.plate), double(c.ceiling), double(c.cross),   double(c.stale),
-          double(c.tc_elastic), double(c.rests), double(c.fixes),   double(c.clamped), double(c.plate_solves)};
+  return {double(c.pair),          double(c.plate),        double(c.ceiling), double(c.cross),
+          double(c.stale),         double(c.tc_elastic),   double(c.rests),   double(c.fixes),
+          double(c.clamped),       double(c.plate_solves), double(c.freezes), double(c.detaches),
+          double(c.ride_searches), double(c.ride_steps)};
 }
 EventCounters counters_from(const std::vector<double>& v) {
   EventCounters c;
@@ -64,6 +66,7 @@ EventCounters counters_from(const std::vector<double>& v) {
   auto u = [&](int k) { return static_cast<std::uint64_t>(v[k]); };
   c.pair = u(0), c.plate = u(1), c.ceiling = u(2), c.cross = u(3), c.stale = u(4), c.tc_elastic = u(5);
   c.rests = u(6), c.fixes = u(7), c.clamped = u(8), c.plate_solves = u(9);
+  if (v.size() >= 14) c.freezes = u(10), c.detaches = u(11), c.ride_searches = u(12), c.ride_steps = u(13);
   return c;
 }
 std::vector<double> tally_vec(const EnergyTally& t) {
@@ -125,6 +128,8 @@ RunResult run(MPI_Comm comm, const core::Config& cfg) {
     const auto cnt = f.read_rows<std::uint64_t>("/particles/count", 0, np);
     const auto cell = f.read_rows<std::int64_t>("/particles/cell", 0, np);
     const auto img = f.read_rows<std::int64_t>("/particles/image", 0, np);
+    const auto riding = f.exists("/particles/riding") ? f.read_rows<std::int64_t>("/particles/riding", 0, np)
+                                                      : std::vector<std::int64_t>(np, 0);
     std::vector<ParticleRecord> rec(np);
     for (std::uint64_t i = 0; i < np; ++i) {
       ParticleRecord& r = rec[i];
@@ -134,6 +139,7 @@ RunResult run(MPI_Comm comm, const core::Config& cfg) {
       r.count = static_cast<std::uint32_t>(cnt[i]);
       r.cell = static_cast<std::int32_t>(cell[i]);
       for (int a = 0; a < 3; ++a) r.img[a] = static_cast<std::int8_t>(img[3 * i + a]);
+      r.frozen = riding[i] != 0;
     }
     cycle = f.attr_int("/checkpoint", "cycle");
     base_count = counters_from(f.read_all<double>("/run/counters"));
@@ -169,11 +175,11 @@ RunResult run(MPI_Comm comm, const core::Config& cfg) {
 
   core::info(comm,
              "md: %s, %lld particles in %.6g x %.6g, f* %.6g, Gamma %.6g (A %.6g, T %.6g), e %.3g (%s), plate %s, "
-             "rest speed %.3g, tc %.3g, %lld + %lld cycles, cells %d x %d x %d",
+             "rest speed %.3g, freeze speed %.3g, tc %.3g, %lld + %lld cycles, cells %d x %d x %d",
              core::code_version(), scene.particles, scene.lx, scene.ly, scene.fstar, scene.gamma, scene.amplitude, T,
              scene.restitution, cfg.text("md_restitution_law").c_str(), cfg.text("md_plate").c_str(), set.engine.v_rest,
-             set.engine.tc, scene.transient_cycles, scene.average_cycles, engine.grid().nx(), engine.grid().ny(),
-             engine.grid().nz());
+             set.engine.v_freeze, set.engine.tc, scene.transient_cycles, scene.average_cycles, engine.grid().nx(),
+             engine.grid().ny(), engine.grid().nz());
 
   auto cumulative_counters = [&] { return engine.counters(); };
   auto cumulative_tally = [&] { return engine.tally(); };
@@ -183,7 +189,7 @@ RunResult run(MPI_Comm comm, const core::Config& cfg) {
     const std::uint64_t np = recs.size();
     std::vector<std::uint64_t> id(np), cnt(np);
     std::vector<double> st(7 * np);
-    std::vector<std::int64_t> cell(np), img(3 * np);
+    std::vector<std::int64_t> cell(np), img(3 * np), frozen(np);
     for (std::uint64_t i = 0; i < np; ++i) {
       const ParticleRecord& r = recs[i];
       id[i] = r.id;
@@ -192,6 +198,7 @@ RunResult run(MPI_Comm comm, const core::Config& cfg) {
       cnt[i] = r.count;
       cell[i] = r.cell;
       for (int a = 0; a < 3; ++a) img[3 * i + a] = r.img[a];
+      frozen[i] = r.frozen;
     }
     const auto info = ckpt.write(k, cfg, [&](io::H5File& f) {
       f.set_attr("/checkpoint", "cycle", k);
@@ -204,6 +211,7 @@ RunResult run(MPI_Comm comm, const core::Config& cfg) {
       f.write_rows<std::uint64_t>("/particles/count", cnt, {np}, 0);
       f.write_rows<std::int64_t>("/particles/cell", cell, {np}, 0);
       f.write_rows<std::int64_t>("/particles/image", img, {np, 3}, 0);
+      f.write_rows<std::int64_t>("/particles/riding", frozen, {np}, 0);
       f.set_attr("/particles", "columns", std::string("state: x y z vx vy vz t (at the particle's last collision)"));
       f.create_group("/run");
       const auto c = counters_vec(cumulative_counters());

@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <vector>
 
 #include "md/engine.hpp"
+#include "md/initial_state.hpp"
 
 namespace {
 
@@ -177,4 +179,116 @@ TEST(MdSingle, BouncingBallIndependentOfTheTimeOrigin) {
   const auto b = flights(1.3, 0.5, 0.05, 0, 40, 1e4);
   for (int k = 0; k < 40; ++k) EXPECT_NEAR(a[k], b[k], 1e-9);
   EXPECT_GT(std::fabs(a[0] - 1.0), 1e-3);  // really a transient
+}
+
+TEST(MdSingle, DropRidesThePlateWhenTheLawSays) {
+  // The drop of A5 with riding (v_freeze): the first impact whose rebound e v_k is below v_freeze makes
+  // the particle ride the plate instead (impact k = min{k : e^k v_1 < v_freeze}, the same time formula as
+  // the resting speed's, with v_freeze for v_rest); on a static plate it then rides for ever: exactly on
+  // the plate, no event at all, its energy exactly the potential energy at rest.
+  const double e = 0.7, h0 = 10, g = 1, v_freeze = 1e-2;
+  md::EngineConfig c = one_particle(md::Plate(md::PlateMotion::fixed, 0, 1, 0.0),
+                                    md::Restitution{md::RestitutionLaw::constant, e}, 1e-3);
+  c.v_freeze = v_freeze;
+  md::Engine eng(c);
+  const md::Vec3 r{2.0, 2.0, h0 + 0.5}, v{0, 0, 0};
+  eng.set_particles(std::span(&r, 1), std::span(&v, 1), 0.0);
+  eng.start(0.0);
+  const double v1 = std::sqrt(2 * g * h0), t1 = std::sqrt(2 * h0 / g);
+  const double t_inf = t1 + 2 * e * v1 / (g * (1 - e));
+  int k = 1;
+  while (std::pow(e, k) * v1 >= v_freeze) ++k;
+  const double t_ride = t_inf - 2 * std::pow(e, k) * v1 / (g * (1 - e));
+  const double t = run_to_count(eng, static_cast<std::uint32_t>(k));
+  EXPECT_NEAR(t, t_ride, 1e-9 * t_inf);
+  EXPECT_TRUE(eng.riding(0));
+  EXPECT_EQ(eng.counters().freezes, 1u);
+  EXPECT_EQ(eng.counters().rests, 0u);
+  const std::uint64_t events = eng.counters().total();
+  eng.advance_to(t + 1000);
+  EXPECT_EQ(eng.counters().total(), events);  // no event while riding a static plate
+  EXPECT_EQ(eng.position(0, eng.now()).z, 0.5);
+  EXPECT_EQ(eng.velocity(0, eng.now()).z, 0.0);
+  // Energy: everything above the plate was dissipated (the drop's potential energy g h0).
+  EXPECT_NEAR(eng.tally().dissipated(), g * h0, 1e-12 * g * h0);
+}
+
+TEST(MdSingle, RidingBallLeavesThePlateWhenItsDecelerationReachesG) {
+  // A ball on a sinusoidal plate (Gamma = 2, T = 1) with a strongly inelastic constant e = 0.3 and
+  // v_freeze = 0.05: after each landing it comes to ride the plate within a few bounces, and it must then
+  // leave exactly where a resting ball does: when the plate's acceleration falls to -g, at phase
+  // asin(1/Gamma) = pi/6, with the plate's velocity A w cos(pi/6), on the plate. Checked for 6 takeoffs.
+  const double gamma = 2, w = 2 * std::numbers::pi, g = 1, A = gamma * g / (w * w);
+  md::EngineConfig c = one_particle(md::Plate(md::PlateMotion::sinusoidal, A, w),
+                                    md::Restitution{md::RestitutionLaw::constant, 0.3}, 1e-3);
+  c.v_freeze = 0.05;
+  md::Engine eng(c);
+  const md::Vec3 r{2.0, 2.0, 2 * A + 0.6}, v{0, 0, 0};
+  eng.set_particles(std::span(&r, 1), std::span(&v, 1), 0.0);
+  eng.start(0.0);
+  int takeoffs = 0;
+  bool was_riding = false;
+  for (int n = 0; n < 200000 && takeoffs < 6; ++n) {
+    eng.step(1);
+    const bool riding = eng.riding(0);
+    if (was_riding && !riding) {
+      const double t = eng.now();
+      EXPECT_NEAR(c.plate.phase(t), std::numbers::pi / 6, 1e-12) << "takeoff " << takeoffs;
+      EXPECT_NEAR(eng.velocity(0, t).z, A * w * std::cos(std::numbers::pi / 6), 1e-12);
+      EXPECT_NEAR(eng.position(0, t).z - 0.5 - c.plate.z(t), 0.0, 1e-12);
+      ++takeoffs;
+    }
+    was_riding = riding;
+  }
+  EXPECT_EQ(takeoffs, 6);
+  EXPECT_EQ(eng.counters().detaches, 6u);
+}
+
+TEST(MdSingle, RidingLayerRestartsBitForBitAndBalancesEnergy) {
+  // A 4 x 4 layer (96 grains) at Gamma = 1, f* = 0.3 rides the plate most of each cycle. (1) Restart:
+  // the records and accumulators taken mid-cycle while particles ride, restored into a new engine,
+  // continue exactly as the unbroken run (every stored double and counter). (2) The energy identity
+  // with riding particles: kinetic + potential energy change = plate work - dissipation, to round-off.
+  const double fstar = 0.3, gamma = 1.0, L = 4;
+  const double w = 2 * std::numbers::pi * fstar / std::sqrt(5.4), A = gamma / (w * w), T = 2 * std::numbers::pi / w;
+  md::EngineConfig c;
+  c.lx = c.ly = L;
+  c.lz = 200;
+  c.plate = md::Plate(md::PlateMotion::sinusoidal, A, w);
+  c.pair = c.wall = md::Restitution{md::RestitutionLaw::bizon, 0.7};
+  c.v_rest = 1e-3;
+  c.tc = 1e-5;
+  c.v_freeze = 1e-2;
+  const md::InitialState s = md::loose_packing(L, L, 96, 2 * A + 0.55, 0.1, 3);
+  md::Engine a(c);
+  a.set_particles(s.r, s.v, 0.0);
+  a.start(0.0);
+  const double e0 = a.kinetic_energy(0.0) + a.potential_energy(0.0);
+  const double t_cut = 3.75 * T;
+  a.advance_to(t_cut);
+  EXPECT_GT(a.riding_count(), 0u);
+  md::Engine b(c);
+  b.restore(a.records());
+  b.restore_accumulators(a.counters(), a.tally());
+  b.start(t_cut);
+  a.advance_to(6 * T);
+  b.advance_to(6 * T);
+  const auto ra = a.records(), rb = b.records();
+  ASSERT_EQ(ra.size(), rb.size());
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    EXPECT_EQ(std::memcmp(&ra[i].x, &rb[i].x, 7 * sizeof(double)), 0) << "particle " << i;
+    EXPECT_EQ(ra[i].count, rb[i].count);
+    EXPECT_EQ(ra[i].frozen, rb[i].frozen);
+  }
+  EXPECT_EQ(a.counters().total(), b.counters().total());
+  EXPECT_EQ(a.tally().plate_work, b.tally().plate_work);
+  EXPECT_GT(a.counters().freezes, 0u);
+  EXPECT_GT(a.counters().detaches, 0u);
+  const double e1 = a.kinetic_energy(a.now()) + a.potential_energy(a.now());
+  const double scale = a.tally().plate_work + a.tally().dissipated();
+  EXPECT_NEAR(e1 - e0, a.tally().plate_work - a.tally().dissipated(), 1e-10 * scale);
+  const md::StateCheck chk = a.check_state(a.now());
+  EXPECT_EQ(chk.overlaps, 0u);
+  EXPECT_EQ(chk.below_plate, 0u);
+  EXPECT_EQ(chk.wrong_cell, 0u);
 }
