@@ -6,10 +6,12 @@
 // Method: one state is warmed up (the loose packing falls onto the plate and settles), then copied into
 // engines that differ only in a speed option -- the priority structure (tournament tree, calendar
 // queue) and the deferred plate search (on, off) -- which give bit-identical trajectories and so do
-// exactly the same work. Variants are run interleaved, `repeats` times, `cycles` plate cycles each;
-// medians are reported, and ratios against the default (tree, bound on) measured in the same run.
+// exactly the same work; "noride" turns riding off (-md_freeze_speed 0: slightly different
+// trajectories, the cost of riding's contact searches). Variants are run interleaved, `repeats` times,
+// `cycles` plate cycles each; medians are reported, and ratios against the default (tree, bound on)
+// measured in the same run.
 //
-//   bench_md [L=42] [warmup_cycles=10] [cycles=3] [repeats=3] [variants=tree,calendar,nobound]
+//   bench_md [L=42] [warmup_cycles=10] [cycles=3] [repeats=3] [variants=tree,calendar,nobound,noride]
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -53,6 +55,7 @@ struct Variant {
   std::string name;
   md::QueueKind queue;
   bool bound;
+  double v_freeze = 1e-2;  // riding (shaker-md's default); "noride" turns it off (not the same trajectories)
 };
 
 }  // namespace
@@ -75,6 +78,7 @@ int main(int argc, char** argv) {
   c.wall = c.pair;
   c.v_rest = 1e-3;
   c.tc = 1e-5;
+  c.v_freeze = 1e-2;
   const long long n = std::llround(6 * L * L);
   std::printf("bench_md: %gx%g, N = %lld, f* = %g, Gamma = %g, warm-up %d cycles, %d cycles x %d repeats\n", L, L, n,
               fstar, gamma, warmup, cycles, repeats);
@@ -103,6 +107,7 @@ int main(int argc, char** argv) {
     if (v == "tree") variants.push_back({v, md::QueueKind::tournament, true});
     if (v == "calendar") variants.push_back({v, md::QueueKind::calendar, true});
     if (v == "nobound") variants.push_back({v, md::QueueKind::tournament, false});
+    if (v == "noride") variants.push_back({v, md::QueueKind::tournament, true, 0.0});
   }
   std::vector<std::vector<double>> sec(variants.size());
   md::EventCounters per_cycle;
@@ -112,6 +117,7 @@ int main(int argc, char** argv) {
       md::EngineConfig cv = c;
       cv.queue = variants[v].queue;
       cv.plate_bound = variants[v].bound;
+      cv.v_freeze = variants[v].v_freeze;
       md::Engine e(cv);
       e.restore(state);
       e.reorder();
@@ -130,11 +136,14 @@ int main(int argc, char** argv) {
   const double events = static_cast<double>(per_cycle.total()) / cycles;
   std::printf(
       "per particle per cycle: pair %.2f, plate %.2f, cell crossings %.2f, stale %.2f, plate bounds %.2f, "
-      "exact plate searches %.2f; TC-elastic %.3g%%, rests %.3g per cycle\n",
+      "exact plate searches %.2f; TC-elastic %.3g%%, rests %.3g per cycle, freezes %.3g per cycle, riding contact "
+      "searches %.3g per particle per cycle (%.3g steps each)\n",
       per_cycle.pair / nn, per_cycle.plate / nn, per_cycle.cross / nn, per_cycle.stale / nn,
       per_cycle.bound_events / nn, per_cycle.plate_solves / nn,
       100.0 * per_cycle.tc_elastic / std::max<double>(1, per_cycle.pair + per_cycle.plate),
-      static_cast<double>(per_cycle.rests) / cycles);
+      static_cast<double>(per_cycle.rests) / cycles, static_cast<double>(per_cycle.freezes) / cycles,
+      per_cycle.ride_searches / nn,
+      static_cast<double>(per_cycle.ride_steps) / std::max<double>(1.0, static_cast<double>(per_cycle.ride_searches)));
   const double base = median(sec[0]);
   for (std::size_t v = 0; v < variants.size(); ++v) {
     const double s = median(sec[v]);

@@ -39,7 +39,11 @@
 // two plate contacts all relative motions are linear (same gravity), so this bounds the event rate of a
 // resting layer too, with pairs kept from collapse by e(v) -> 1. The energy it injects is tallied as
 // plate work. Optional TC rule (Luding & McNamara, Granular Matter 1, 113 (1998)): a collision of a
-// particle whose previous collision was less than tc ago is elastic. docs/md.md: measured effects.
+// particle whose previous collision was less than tc ago is elastic. Riding (v_freeze): a contact with
+// the plate, or with a particle that rides it, at which the particle arrives or leaves slower than
+// v_freeze relative to the plate while the plate pushes (a_p > -g) makes it ride the plate rigidly; all
+// riding particles leave together when a_p reaches -g (for Gamma <= 1 never), so a layer resting on the
+// plate costs no events beyond its cell crossings. docs/md.md: measured effects of all three rules.
 //
 // Parallel extension (later): the engine advances one subdomain; today one rank owns every cell and
 // the periodic images are reached by image shifts. Physics never touches MPI.
