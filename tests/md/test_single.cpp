@@ -292,3 +292,36 @@ TEST(MdSingle, RidingLayerRestartsBitForBitAndBalancesEnergy) {
   EXPECT_EQ(chk.below_plate, 0u);
   EXPECT_EQ(chk.wrong_cell, 0u);
 }
+
+TEST(MdSingle, LayerAtRestOnThePlateCostsLittle) {
+  // Regression for the Zeno cost of a resting layer (docs/md.md "Resting contact"): 96 grains at
+  // Gamma = 1.0, f* = 0.15 (the plate never decelerates faster than g: the layer rests on it all cycle)
+  // cost 1.3e5-1.8e5 collisions per particle per cycle with the resting speed and the TC rule alone, a
+  // TC-elastic pile kept at their velocity floor. With riding (v_freeze = 1e-2) the packing settles in
+  // cycle 1 (~1e4 per particle) and then rides: measured 906 per particle per cycle over 10 cycles. The
+  // bound 3000 is 3x that; no overlap, none below the plate or outside its cell; all ride at the end.
+  const double fstar = 0.15, gamma = 1.0, L = 4;
+  const double w = 2 * std::numbers::pi * fstar / std::sqrt(5.4), A = gamma / (w * w), T = 2 * std::numbers::pi / w;
+  md::EngineConfig c;
+  c.lx = c.ly = L;
+  c.lz = 200;
+  c.plate = md::Plate(md::PlateMotion::sinusoidal, A, w);
+  c.pair = c.wall = md::Restitution{md::RestitutionLaw::bizon, 0.7};
+  c.v_rest = 1e-3;
+  c.tc = 1e-5;
+  c.v_freeze = 1e-2;
+  const md::InitialState s = md::loose_packing(L, L, 96, 2 * A + 0.55, 0.1, 1);
+  md::Engine e(c);
+  e.set_particles(s.r, s.v, 0.0);
+  e.start(0.0);
+  const int cycles = 10;
+  e.advance_to(cycles * T);
+  const double per = static_cast<double>(e.counters().pair + e.counters().plate) / (96.0 * cycles);
+  std::printf("resting layer: %.4g collisions per particle per cycle, %zu riding\n", per, e.riding_count());
+  EXPECT_LT(per, 3000.0);
+  EXPECT_EQ(e.riding_count(), 96u);
+  const md::StateCheck chk = e.check_state(e.now());
+  EXPECT_EQ(chk.overlaps, 0u);
+  EXPECT_EQ(chk.below_plate, 0u);
+  EXPECT_EQ(chk.wrong_cell, 0u);
+}
