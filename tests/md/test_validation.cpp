@@ -70,15 +70,16 @@ Stats stats(const std::vector<double>& v) {
 
 TEST(MdValidation, HardCasesRunWithoutStallOverlapOrLostParticle) {
   // The sweep: Gamma 1.0 ... 3.0 x f* 0.15 ... 0.6, 100 cycles each, paper physics with the
-  // resting rules, in a 4 x 4 box (96 particles: the rules and the plate act per particle, the box only
-  // sets the cost). A stall (a Zeno sequence: events without progress of time) is caught by bounding the
-  // events of every cycle at 2e6 per particle; a sequence that never ends would also hang advance_to
-  // and hit the ctest timeout. The bound is 10x the measured mean of the worst case: a layer resting on
-  // the plate all cycle (Gamma = 1.0, f* = 0.15) costs 1.8e5 collisions per particle per cycle (kept
-  // at the rules' velocity floor: rate ~ g/v_rest per contact), in bursts that reach 1e5 per particle
-  // within 1/100 cycle (a TC-elastic cluster at tiny gaps, 98.6% of its collisions elastic) and end.
-  // Overlaps and particles below the plate or outside their cells by a full state check every 10
-  // cycles; a lost particle by the particle count and the box bounds.
+  // resting rules (v_rest, t_c, riding), in a 4 x 4 box (96 particles: the rules and the plate act per
+  // particle, the box only sets the cost). A stall (a Zeno sequence: events without progress of time) is
+  // caught by bounding the events of every cycle at 2e6 per particle; a sequence that never ends would
+  // also hang advance_to and hit the ctest timeout. Measured with riding (docs/md.md): a layer resting on
+  // the plate all cycle (Gamma = 1.0) costs 14-102 collisions per particle per cycle (1e4 in the first
+  // cycle, while the packing settles); the costliest cases are the small box's dense TC-elastic clusters
+  // in flight at Gamma = 1.5-2.0 and low f* (1e4-1e5 per particle per cycle, at most ~2e5 in one cycle:
+  // the bound is 10x that). Before riding the resting layer cost 1.8e5, in bursts of 1e5 per particle
+  // within 1/100 cycle. Overlaps and particles below the plate or outside their cells by a full state
+  // check every 10 cycles; a lost particle by the particle count and the box bounds.
   const int cycles = std::getenv("MD_SWEEP_CYCLES") ? std::atoi(std::getenv("MD_SWEEP_CYCLES")) : 100;
   for (double gamma : values_from_env("MD_SWEEP_GAMMAS", {1.0, 1.5, 2.0, 2.5, 3.0})) {
     for (double fstar : values_from_env("MD_SWEEP_FSTARS", {0.15, 0.3, 0.45, 0.6})) {
