@@ -76,8 +76,8 @@ TEST(MdValidation, HardCasesRunWithoutStallOverlapOrLostParticle) {
   // also hang advance_to and hit the ctest timeout. Measured with riding (docs/md.md): a layer resting on
   // the plate all cycle (Gamma = 1.0) costs 14-102 collisions per particle per cycle (1e4 in the first
   // cycle, while the packing settles); the costliest cases are the small box's dense TC-elastic clusters
-  // in flight at Gamma = 1.5-2.0 and low f* (1e4-1e5 per particle per cycle, at most ~2e5 in one cycle:
-  // the bound is 10x that). Before riding the resting layer cost 1.8e5, in bursts of 1e5 per particle
+  // in flight at Gamma = 1.5-2.0 and low f* (1.4e4-4.4e4 per particle per cycle, at most 4.4e5 in one cycle:
+  // the bound is 4.5x that). Before riding the resting layer cost 1.8e5, in bursts of 1e5 per particle
   // within 1/100 cycle. Overlaps and particles below the plate or outside their cells by a full state
   // check every 10 cycles; a lost particle by the particle count and the box bounds.
   const int cycles = std::getenv("MD_SWEEP_CYCLES") ? std::atoi(std::getenv("MD_SWEEP_CYCLES")) : 100;
