@@ -244,22 +244,39 @@ TEST(MdSingle, RidingBallLeavesThePlateWhenItsDecelerationReachesG) {
   EXPECT_EQ(eng.counters().detaches, 6u);
 }
 
+namespace {
+
+// An L x L layer of the paper's physics (Bizon law, e = 0.7, H = 5.4 for f*) with shaker-md's resting
+// rules (v_rest 1e-3, t_c 1e-5, riding 1e-2); T the plate period.
+struct PaperLayer {
+  md::EngineConfig cfg;
+  double T = 0;
+};
+PaperLayer paper_layer(double L, double gamma, double fstar) {
+  PaperLayer l;
+  const double w = 2 * std::numbers::pi * fstar / std::sqrt(5.4);
+  l.T = 2 * std::numbers::pi / w;
+  l.cfg.lx = l.cfg.ly = L;
+  l.cfg.lz = 200;
+  l.cfg.plate = md::Plate(md::PlateMotion::sinusoidal, gamma / (w * w), w);
+  l.cfg.pair = l.cfg.wall = md::Restitution{md::RestitutionLaw::bizon, 0.7};
+  l.cfg.v_rest = 1e-3;
+  l.cfg.tc = 1e-5;
+  l.cfg.v_freeze = 1e-2;
+  return l;
+}
+
+}  // namespace
+
 TEST(MdSingle, RidingLayerRestartsBitForBitAndBalancesEnergy) {
   // A 4 x 4 layer (96 grains) at Gamma = 1, f* = 0.3 rides the plate most of each cycle. (1) Restart:
   // the records and accumulators taken mid-cycle while particles ride, restored into a new engine,
   // continue exactly as the unbroken run (every stored double and counter). (2) The energy identity
   // with riding particles: kinetic + potential energy change = plate work - dissipation, to round-off.
-  const double fstar = 0.3, gamma = 1.0, L = 4;
-  const double w = 2 * std::numbers::pi * fstar / std::sqrt(5.4), A = gamma / (w * w), T = 2 * std::numbers::pi / w;
-  md::EngineConfig c;
-  c.lx = c.ly = L;
-  c.lz = 200;
-  c.plate = md::Plate(md::PlateMotion::sinusoidal, A, w);
-  c.pair = c.wall = md::Restitution{md::RestitutionLaw::bizon, 0.7};
-  c.v_rest = 1e-3;
-  c.tc = 1e-5;
-  c.v_freeze = 1e-2;
-  const md::InitialState s = md::loose_packing(L, L, 96, 2 * A + 0.55, 0.1, 3);
+  const PaperLayer l = paper_layer(4, 1.0, 0.3);
+  const md::EngineConfig& c = l.cfg;
+  const double T = l.T;
+  const md::InitialState s = md::loose_packing(4, 4, 96, 2 * c.plate.amplitude() + 0.55, 0.1, 3);
   md::Engine a(c);
   a.set_particles(s.r, s.v, 0.0);
   a.start(0.0);
@@ -300,18 +317,10 @@ TEST(MdSingle, LayerAtRestOnThePlateCostsLittle) {
   // TC-elastic pile kept at their velocity floor. With riding (v_freeze = 1e-2) the packing settles in
   // cycle 1 (~1e4 per particle) and then rides: measured 906 per particle per cycle over 10 cycles. The
   // bound 3000 is 3x that; no overlap, none below the plate or outside its cell; all ride at the end.
-  const double fstar = 0.15, gamma = 1.0, L = 4;
-  const double w = 2 * std::numbers::pi * fstar / std::sqrt(5.4), A = gamma / (w * w), T = 2 * std::numbers::pi / w;
-  md::EngineConfig c;
-  c.lx = c.ly = L;
-  c.lz = 200;
-  c.plate = md::Plate(md::PlateMotion::sinusoidal, A, w);
-  c.pair = c.wall = md::Restitution{md::RestitutionLaw::bizon, 0.7};
-  c.v_rest = 1e-3;
-  c.tc = 1e-5;
-  c.v_freeze = 1e-2;
-  const md::InitialState s = md::loose_packing(L, L, 96, 2 * A + 0.55, 0.1, 1);
-  md::Engine e(c);
+  const PaperLayer l = paper_layer(4, 1.0, 0.15);
+  const double T = l.T;
+  const md::InitialState s = md::loose_packing(4, 4, 96, 2 * l.cfg.plate.amplitude() + 0.55, 0.1, 1);
+  md::Engine e(l.cfg);
   e.set_particles(s.r, s.v, 0.0);
   e.start(0.0);
   const int cycles = 10;
