@@ -15,6 +15,28 @@ using sh::Scheme;
 
 namespace {
 
+// x with m x = b (m: n x n row-major, n = b.size()), Gaussian elimination with partial pivoting.
+std::vector<double> solve_dense(std::vector<double> m, std::vector<double> b) {
+  const int n = int(b.size());
+  for (int c = 0; c < n; ++c) {
+    int piv = c;
+    for (int h = c + 1; h < n; ++h)
+      if (std::fabs(m[h * n + c]) > std::fabs(m[piv * n + c])) piv = h;
+    for (int k = 0; k < n; ++k) std::swap(m[c * n + k], m[piv * n + k]);
+    std::swap(b[c], b[piv]);
+    for (int h = c + 1; h < n; ++h) {
+      const double f = m[h * n + c] / m[c * n + c];
+      for (int k = c; k < n; ++k) m[h * n + k] -= f * m[c * n + k];
+      b[h] -= f * b[c];
+    }
+  }
+  for (int c = n - 1; c >= 0; --c) {
+    for (int k = c + 1; k < n; ++k) b[c] -= m[c * n + k] * b[k];
+    b[c] /= m[c * n + c];
+  }
+  return b;
+}
+
 // Steady stripes psi = sum_{n odd} a_n cos(n k x) of the 1-D SH equation (F = 0), by Newton's method
 // on the Galerkin equations (eps - (1 - n^2 k^2)^2) a_n = [psi^3]_n with `harmonics` odd modes.
 // [f]_n is the cosine coefficient, computed by quadrature on M points (exact for these polynomials).
@@ -46,26 +68,9 @@ std::vector<double> galerkin_stripes(double eps, int harmonics, double k = 1.0) 
         jac[h * harmonics + c] = (h == c ? lin : 0.0) - coef(d, n);
       }
     }
-    // Solve jac * da = -r by Gaussian elimination with partial pivoting.
     std::vector<double> b(harmonics);
     for (int h = 0; h < harmonics; ++h) b[h] = -r[h];
-    for (int c = 0; c < harmonics; ++c) {
-      int piv = c;
-      for (int h = c + 1; h < harmonics; ++h)
-        if (std::fabs(jac[h * harmonics + c]) > std::fabs(jac[piv * harmonics + c])) piv = h;
-      for (int k = 0; k < harmonics; ++k) std::swap(jac[c * harmonics + k], jac[piv * harmonics + k]);
-      std::swap(b[c], b[piv]);
-      for (int h = c + 1; h < harmonics; ++h) {
-        const double f = jac[h * harmonics + c] / jac[c * harmonics + c];
-        for (int k = c; k < harmonics; ++k) jac[h * harmonics + k] -= f * jac[c * harmonics + k];
-        b[h] -= f * b[c];
-      }
-    }
-    for (int c = harmonics - 1; c >= 0; --c) {
-      double s = b[c];
-      for (int k = c + 1; k < harmonics; ++k) s -= jac[c * harmonics + k] * b[k];
-      b[c] = s / jac[c * harmonics + c];
-    }
+    b = solve_dense(jac, b);  // jac * da = -r
     double step = 0;
     for (int h = 0; h < harmonics; ++h) {
       a[h] += b[h];
@@ -314,25 +319,10 @@ double zigzag_rate(double eps, double k, const std::vector<double>& a, double l)
   // are below -50), Gaussian elimination with partial pivoting; the Rayleigh quotient of M at the end.
   const double mu = 0.1;
   std::vector<double> b(J, 1.0 / std::sqrt(double(J)));
+  std::vector<double> shifted = mat;
+  for (int i = 0; i < J; ++i) shifted[i * J + i] -= mu;
   for (int it = 0; it < 30; ++it) {
-    std::vector<double> m = mat, x = b;
-    for (int i = 0; i < J; ++i) m[i * J + i] -= mu;
-    for (int c = 0; c < J; ++c) {
-      int piv = c;
-      for (int h = c + 1; h < J; ++h)
-        if (std::fabs(m[h * J + c]) > std::fabs(m[piv * J + c])) piv = h;
-      for (int q = 0; q < J; ++q) std::swap(m[c * J + q], m[piv * J + q]);
-      std::swap(x[c], x[piv]);
-      for (int h = c + 1; h < J; ++h) {
-        const double f = m[h * J + c] / m[c * J + c];
-        for (int q = c; q < J; ++q) m[h * J + q] -= f * m[c * J + q];
-        x[h] -= f * x[c];
-      }
-    }
-    for (int c = J - 1; c >= 0; --c) {
-      for (int q = c + 1; q < J; ++q) x[c] -= m[c * J + q] * x[q];
-      x[c] /= m[c * J + c];
-    }
+    const std::vector<double> x = solve_dense(shifted, b);
     double norm = 0;
     for (double v : x) norm += v * v;
     for (int i = 0; i < J; ++i) b[i] = x[i] / std::sqrt(norm);
