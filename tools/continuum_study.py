@@ -150,16 +150,22 @@ def read_psi(f):
             "wall": float(f["study"].attrs["wall"]) / n if "study" in f else np.nan}
 
 
+def run_variants(a, variants, scene, cycles, gamma, extra, reader=None):
+    """Runs every (label, options) variant of a study in its own directory under a.out/a.study."""
+    results = {}
+    for label, opts in variants:
+        d = os.path.join(a.out, a.study, "".join(c if c.isalnum() else "_" for c in label))
+        results[label] = run(a.exe, scene, d, opts, cycles, a.phases, gamma, extra, a.keep, reader)
+    return results
+
+
 def psi_study(a):
     variants, ref, scene, base, gamma, cycles = PSI_STUDIES[a.study]
     scene = a.scene or os.path.join(ROOT, scene)
     gamma = a.gamma if a.gamma is not None else gamma
     cycles = a.cycles or cycles
     extra = (base + " " + a.extra).strip()
-    results = {}
-    for label, opts in variants:
-        d = os.path.join(a.out, a.study, "".join(c if c.isalnum() else "_" for c in label))
-        results[label] = run(a.exe, scene, d, opts, cycles, a.phases, gamma, extra, a.keep, read_psi)
+    results = run_variants(a, variants, scene, cycles, gamma, extra, read_psi)
     r0 = results.get(ref)
     print(f"\nstudy {a.study}: {os.path.relpath(scene, ROOT)} `{extra}`, Gamma = {gamma}, {cycles[0]} cycles, "
           f"reference '{ref}'; <psi^2> errors over cycles >= {a.psi_from}\n")
@@ -227,10 +233,7 @@ def main():
         ref = a.reference or variants[-1][0]
     else:
         variants, ref = STUDIES[a.study]
-    results = {}
-    for label, opts in variants:
-        d = os.path.join(a.out, a.study, "".join(c if c.isalnum() else "_" for c in label))
-        results[label] = run(a.exe, a.scene, d, opts, a.cycles, a.phases, a.gamma, a.extra, a.keep)
+    results = run_variants(a, variants, a.scene, a.cycles, a.gamma, a.extra)
     r0 = results.get(ref)
     print(f"\nstudy {a.study}: Gamma = {a.gamma}, cycles {a.cycles[0]} + {a.cycles[1]}, {a.phases} phases, "
           f"reference '{ref}'\n")

@@ -520,7 +520,7 @@ void Engine::do_wall(int i, EventType type) {
     // Rides the plate from now on: the plate takes the particle's whole relative velocity (its
     // horizontal part too: counted as dissipated, like the vertical).
     m_tally.plate_work += (V - p.vz) * V;
-    m_tally.plate_dissipated += 0.5 * ((p.vz - V) * (p.vz - V) + p.vx * p.vx + p.vy * p.vy);
+    m_tally.plate_dissipated += 0.5 * ((p.vz - V) * (p.vz - V) + vh2);
     m_tally.plate_impulse += V - p.vz;
     ++m_count[i];
     freeze(i);
@@ -702,12 +702,8 @@ double Engine::detach_time(double after) const {
   const Plate& pl = m_cfg.plate;
   if (pl.motion() == PlateMotion::fixed) return never;
   const double gamma = pl.amplitude() * pl.omega() * pl.omega() / m_g;
-  if (!(gamma > 1)) return never;               // the plate never decelerates faster than g
-  const double theta = std::asin(1.0 / gamma);  // a_p = -A w^2 sin(theta) = -g, decreasing
-  const double T = pl.period();
-  double t = std::floor(after / T) * T + theta / pl.omega();
-  if (!(t > after)) t += T;
-  return t;
+  if (!(gamma > 1)) return never;                          // the plate never decelerates faster than g
+  return pl.next_at_phase(std::asin(1.0 / gamma), after);  // a_p = -A w^2 sin(theta) = -g, decreasing
 }
 
 void Engine::detach_all() {
@@ -736,26 +732,21 @@ double Engine::ride_crossing(int i, std::uint8_t& dir) const {
   if (pl.motion() == PlateMotion::fixed) return never;
   int ix, iy, iz;
   m_grid.decode(m_cell[i], ix, iy, iz);
-  const double T = pl.period(), w = pl.omega(), base = pl.z(p.t) - p.z;
+  const double base = pl.z(p.t) - p.z;
   double best = never;
-  auto next_at_phase = [&](double theta) {
-    double t = std::floor(m_now / T) * T + theta / w;
-    if (!(t > m_now)) t += T;
-    return t;
-  };
   if (iz + 1 < m_grid.nz()) {
     const double s = (m_grid.bz(iz + 1) + base) / pl.amplitude() - 1.0;
     if (s > -1 && s < 1) {
       double theta = std::asin(s);
       if (theta < 0) theta += 2 * core::pi;
-      const double t = next_at_phase(theta);
+      const double t = pl.next_at_phase(theta, m_now);
       if (t < best) best = t, dir = 5;
     }
   }
   if (iz > 0) {
     const double s = (m_grid.bz(iz) + base) / pl.amplitude() - 1.0;
     if (s > -1 && s < 1) {
-      const double t = next_at_phase(core::pi - std::asin(s));
+      const double t = pl.next_at_phase(core::pi - std::asin(s), m_now);
       if (t < best) best = t, dir = 4;
     }
   }

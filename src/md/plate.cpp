@@ -64,6 +64,12 @@ double Plate::phase(double t) const {
   return m_omega * s;
 }
 
+double Plate::next_at_phase(double theta, double after) const {
+  double t = std::floor(after / m_period) * m_period + theta / m_omega;
+  if (!(t > after)) t += m_period;
+  return t;
+}
+
 double Plate::z(double t) const {
   return m_motion == PlateMotion::fixed ? m_base : m_amp * (1.0 + std::sin(phase(t)));
 }

@@ -39,6 +39,8 @@ class Plate {
   double a(double t) const;
   // omega (t - k T) in [0, 2 pi), k = floor(t / T) (sinusoidal plate).
   double phase(double t) const;
+  // The first time later than `after` at which the phase is theta (in [0, 2 pi)).
+  double next_at_phase(double theta, double after) const;
 
   // Earliest t >= t0 with z(t) - r = z_p(t) approached from above, for a particle at height z0 with
   // vertical velocity vz at t0 under gravity g > 0 (see the header comment). Returns t0 if the particle
