@@ -195,6 +195,13 @@ void Series::append(const std::vector<std::pair<std::string, double>>& row) {
 
 std::string Series::write_field(const std::string& name, std::uint64_t index, std::span<const double> local_rows,
                                 const std::vector<std::uint64_t>& global_shape, std::uint64_t first_row) {
+  // HDF5 keeps the object header of every dataset created since the file was opened in memory (~7 KB
+  // each; measured: 4000 fields grew a process by 23 MB, a cap on the metadata cache did not help):
+  // closing and reopening the file now and then releases them (tests/io: Series.ManyFieldsDoNotGrowMemory).
+  if (++m_fields_since_open > kFieldsPerOpen) {
+    with_file_closed([](const std::string&) {});
+    m_fields_since_open = 1;
+  }
   const std::string p = field_path(name, index);
   if (m_file.exists(p) && m_file.shape(p) != global_shape) m_file.remove(p);
   m_file.write_rows<double>(p, local_rows, global_shape, first_row);
@@ -234,6 +241,7 @@ Series& Series::operator=(Series&& o) noexcept {
     m_final_path = std::move(o.m_final_path);
     m_tmp_path = std::move(o.m_tmp_path);
     m_samples = o.m_samples;
+    m_fields_since_open = o.m_fields_since_open;
     m_columns = std::move(o.m_columns);
     m_column_ids = std::move(o.m_column_ids);
   }

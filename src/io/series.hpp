@@ -43,7 +43,8 @@ class Series {
 
   // A distributed field (rows split across ranks, see H5File::write_rows) stored as
   // /fields/<name>/<index, 9 digits>, with attribute `sample` = samples() at the time of writing (used
-  // by reopen). An existing field of that name and index is overwritten. Returns the dataset path, for
+  // by reopen). An existing field of that name and index is overwritten. Every kFieldsPerOpen fields
+  // the file is closed and reopened (releases HDF5's per-dataset memory). Returns the dataset path, for
   // the caller's own attributes (time, cycle).
   std::string write_field(const std::string& name, std::uint64_t index, std::span<const double> local_rows,
                           const std::vector<std::uint64_t>& global_shape, std::uint64_t first_row);
@@ -72,6 +73,10 @@ class Series {
   std::string m_final_path;
   std::string m_tmp_path;  // file being written if it is not m_final_path ("" = written in place)
   std::uint64_t m_samples = 0;
+  // write_field closes and reopens the file after this many fields (HDF5 holds every new dataset's
+  // object header until the file is closed); no open object may span a write_field call.
+  static constexpr int kFieldsPerOpen = 64;
+  int m_fields_since_open = 0;
   std::vector<std::string> m_columns;
   std::vector<detail::Hid> m_column_ids;  // open /series datasets, parallel to m_columns (closed first)
 

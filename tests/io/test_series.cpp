@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "core/version.hpp"
 #include "io/provenance.hpp"
 #include "io/series.hpp"
@@ -284,4 +285,25 @@ TEST(Series, WithFileClosedKeepsAppending) {
   EXPECT_EQ(r.file().read_all<double>("/fields/foreign"), (std::vector<double>{7, 8}));
   EXPECT_EQ(r.file().list("/fields/zcm"), (std::vector<std::string>{"000000000"}));
   r.close();
+}
+
+// Regression: HDF5 keeps the object header of every dataset created since the file was opened (~7 KB
+// per field of this size), so a run writing a field per cycle grew by ~18 KB per cycle (MD 42^2: 13.7
+// -> 22.5 MB private over 500 cycles). Series reopens the file every kFieldsPerOpen fields. Without
+// that, the 1000 fields after the first 200 add ~7 MB here; with it, ~0.1 MB (measured 60 B per field:
+// the group's links). Bound 1.5 MB: 5x the fixed growth, under a quarter of the leak.
+TEST(Series, ManyFieldsDoNotGrowMemory) {
+  const std::string path = testsupport::scratch_dir("series_mem") + "/run.h5";
+  auto s = io::Series::create(MPI_COMM_WORLD, path, "m", iotest::test_config());
+  double before = 0;
+  for (std::uint64_t k = 0; k < 1200; ++k) {
+    s.append(row_of(k));
+    write_field(s, k, 0);
+    if (k == 199) before = core::memory_usage().private_resident;
+  }
+  const double growth = core::memory_usage().private_resident - before;
+  EXPECT_LT(growth, 1.5e6) << "private memory grew by " << growth << " B over 1000 fields";
+  EXPECT_EQ(s.file().list("/fields/zcm").size(), 1200u);
+  EXPECT_EQ(s.file().read_all<double>("/fields/zcm/000001199")[0], 119900.0);
+  s.close();
 }
