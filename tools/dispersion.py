@@ -1,0 +1,114 @@
+#!/usr/bin/python3
+"""Collect a dispersion scan (jobs/dispersion.sh): one row per <dir>/fstar-<f>/results.h5 with a summary.
+
+The dominant x wavelength of a run is the paper's measure: the k_x of maximum power, here of the power
+spectrum of psi = z_cm - <z_cm> along x summed over the rows (= S(k_x, k_y) summed over k_y), averaged
+over the run's averaged samples (its last `average_cycles` z_cm fields). In a periodic box lambda =
+L_x / m; the interval quoted is the quantisation one, [L_x / (m + 1/2), L_x / (m - 1/2)] (the paper's
+error bars come from this alone). Also: the share of the averaged samples whose own strongest k_x is m
+(series column wavelength_x), <psi^2>, P_max, and the experimental fit lambda/H = 1 + 1.1 f*^-1.32
+(Umbanhowar & Swinney, quoted by the seed paper) with H = areal_density (pi/6) / pour_fraction.
+Writes <dir>/dispersion.csv and <dir>/dispersion.png.
+
+  tools/dispersion.py runs/dispersion [--field zcm] [--no-plot]
+"""
+import argparse
+import glob
+import math
+import os
+import re
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import shakerio  # noqa: E402
+
+COLUMNS = ["fstar", "m", "lambda", "lambda_lo", "lambda_hi", "lambda_fit", "share", "psi2", "pmax", "cycles"]
+
+
+def fit_wavelength(fstar, depth, exponent=1.32):
+    return depth * (1.0 + 1.1 * fstar ** (-exponent))
+
+
+def dominant_m(path, field, samples):
+    """Mode number m (lambda = L_x / m) of maximum mean x power over the last `samples` fields."""
+    indices = shakerio.list_fields(path, field)[-samples:]
+    power = None
+    for i in indices:
+        z = shakerio.load_field(path, field, i)
+        psi = z - z.mean()
+        p = (np.abs(np.fft.rfft(psi, axis=1)) ** 2).sum(axis=0)
+        power = p if power is None else power + p
+    power[0] = 0.0
+    return int(np.argmax(power)), power / len(indices)
+
+
+def collect(root, field):
+    """Rows (COLUMNS) sorted by f*, and (Gamma, L_x, L_y) of the last run read."""
+    rows = []
+    box = (0.0, 0.0, 0.0)
+    for d in sorted(glob.glob(os.path.join(root, "fstar-*"))):
+        path = os.path.join(d, "results.h5")
+        if not re.search(r"fstar-[0-9.]+$", d) or not os.path.exists(path):
+            continue
+        s = shakerio.load_summary(path)
+        if "psi2_mean" not in s:
+            continue  # unfinished run
+        cfg = shakerio.load_config(path)
+        lx, fstar = float(cfg["lx"]), float(cfg["fstar"])
+        depth = float(cfg["areal_density"]) * (math.pi / 6) / float(cfg["pour_fraction"])
+        n_avg = int(cfg["average_cycles"])
+        box = (float(cfg["gamma"]), lx, float(cfg["ly"]))
+        m, _ = dominant_m(path, field, n_avg)
+        series = shakerio.load_series(path)
+        wx = series["wavelength_x"][-n_avg:]
+        share = float(np.mean(np.isclose(wx, lx / m))) if m > 0 else float("nan")
+        rows.append([fstar, m, lx / m, lx / (m + 0.5), lx / (m - 0.5) if m > 1 else float("inf"),
+                     fit_wavelength(fstar, depth), share, s["psi2_mean"], s["pmax_mean"], int(s["cycles"])])
+    return sorted(rows), box
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("root")
+    ap.add_argument("--field", default="zcm", help="z_cm field to analyse (default zcm, the 2 sigma bins)")
+    ap.add_argument("--no-plot", action="store_true")
+    a = ap.parse_args()
+    rows, box = collect(a.root, a.field)
+    if not rows:
+        sys.exit("dispersion: no finished runs under " + a.root)
+    print("| f* | m | λ (σ) | quantisation interval | fit λ (σ) | λ / fit | share of samples | ⟨ψ²⟩ | P_max | cycles |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r[0]:.4g} | {r[1]} | {r[2]:.1f} | [{r[3]:.1f}, {r[4]:.1f}] | {r[5]:.1f} | {r[2] / r[5]:.2f} | "
+              f"{r[6]:.2f} | {r[7]:.3f} | {r[8]:.3f} | {r[9]} |")
+    with open(os.path.join(a.root, "dispersion.csv"), "w") as f:
+        f.write(",".join(COLUMNS) + "\n")
+        for r in rows:
+            f.write(",".join(repr(x) for x in r) + "\n")
+    if a.no_plot:
+        return
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fs = np.array([r[0] for r in rows])
+    lam = np.array([r[2] for r in rows])
+    lo = lam - np.array([r[3] for r in rows])
+    hi = np.array([r[4] for r in rows]) - lam
+    depth = rows[0][5] / (1.0 + 1.1 * rows[0][0] ** -1.32)
+    x = np.linspace(0.13, 0.5, 200)
+    fig, ax = plt.subplots(figsize=(5, 4))
+    ax.fill_between(x, fit_wavelength(x, depth, 1.29), fit_wavelength(x, depth, 1.35), color="0.85")
+    ax.plot(x, fit_wavelength(x, depth), "k-", label="λ/H = 1 + 1.1 f*$^{-1.32}$ (experiment)")
+    ax.errorbar(fs, lam, [lo, hi], fmt="o", capsize=3, label="shaker (quantisation interval)")
+    ax.set_xlabel("f*")
+    ax.set_ylabel("λ (σ)")
+    ax.set_title("Dispersion, Γ = %g, %g × %g box" % box)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.root, "dispersion.png"), dpi=110)
+
+
+if __name__ == "__main__":
+    main()
