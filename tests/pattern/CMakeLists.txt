@@ -9,3 +9,7 @@ shaker_gtest(test_pattern_baseline
   SOURCES test_baseline.cpp
   LIBS shaker_pattern shaker_fftw)
 add_mpi_test(NAME pattern.baseline NP 1 COMMAND test_pattern_baseline LABELS verification TIMEOUT 300)
+
+# tools/dispersion.py (the paper's dispersion measure) on synthetic runs with known answers.
+add_test(NAME pattern.dispersion_tool COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_dispersion_tool.py)
+set_tests_properties(pattern.dispersion_tool PROPERTIES LABELS unit)
