@@ -10,6 +10,7 @@
 // timed in the same run, repeats interleaved, and compared with the reference bit for bit.
 //
 //   bench_continuum_rhs [-nx 21 -ny 21 -nz 160 -reps 7]        (1 rank; run under mpiexec for more)
+//   bench_continuum_rhs -flux muscl_z -variant avx512 -lateral_shock 0   (one scheme, one kernel, k2)
 #include <petscsys.h>
 
 #include <algorithm>
@@ -60,6 +61,9 @@ int main(int argc, char** argv) {
     PetscOptionsGetInt(nullptr, nullptr, "-ny", &ny, nullptr);
     PetscOptionsGetInt(nullptr, nullptr, "-nz", &nz, nullptr);
     PetscOptionsGetInt(nullptr, nullptr, "-reps", &reps, nullptr);
+    // -lateral_shock K2: muscl_z's sensor-switched lateral second difference (default: the model's).
+    PetscReal k2 = continuum::ModelParams{}.lateral_shock;
+    PetscOptionsGetReal(nullptr, nullptr, "-lateral_shock", &k2, nullptr);
     // -flux NAME / -variant NAME: time only that scheme / kernel variant (profiling).
     char only_flux[32] = "", only_variant[32] = "";
     PetscOptionsGetString(nullptr, nullptr, "-flux", only_flux, sizeof only_flux, nullptr);
@@ -107,6 +111,7 @@ int main(int argc, char** argv) {
       st.model.spacing = {2.0, 2.0, 0.5};
       st.model.flux = flux;
       st.model.diffusivity_max = 3;
+      st.model.lateral_shock = k2;
       st.gravity = 1.0;
       continuum::Solver solver(comm, st);
       layer(solver);

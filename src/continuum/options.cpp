@@ -45,6 +45,10 @@ const core::ParamTable& options_table() {
         .real("lateral_dissipation", 1.0 / 32.0, "1",
               "-cont_flux muscl_z: fourth-difference dissipation on x, y faces (damps odd-even modes); 0: none",
               Range::closed(0, 1))
+        .real("lateral_shock", 0.5, "1",
+              "-cont_flux muscl_z: second-difference dissipation on x, y faces, k2 times the density sensor "
+              "|n+ - 2n + n-| / (n+ + 2n + n-) (a stripe's steep free surface; 0.5: Rusanov there); 0: none",
+              Range::closed(0, 1))
         .choice("limiter", "mc", {"minmod", "mc", "van_leer", "none"},
                 "slope limiter of -cont_flux muscl (none: unlimited central slopes)")
         .choice("scheme", "ssp2", {"euler", "ssp2", "ssp3"},
@@ -139,6 +143,7 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   m.temperature_floor = c.real("cont_temperature_floor");
   m.temperature_max = c.real("cont_temperature_max");
   m.lateral_dissipation = c.real("cont_lateral_dissipation");
+  m.lateral_shock = c.real("cont_lateral_shock");
   m.diffusivity_max = c.real("cont_diffusivity_max");
   const auto& f = c.text("cont_flux");
   m.flux = f == "rusanov"   ? FluxScheme::rusanov

@@ -54,7 +54,7 @@ CONT_INLINE double right(const double* w, std::ptrdiff_t L, std::ptrdiff_t R, st
   return w[R] - 0.5 * slope<Lim>(w[R] - w[L], w[RR] - w[R]);
 }
 
-enum class Inviscid { central, central_dissipation, rusanov, muscl };
+enum class Inviscid { central, central_dissipation, central_shock, rusanov, muscl };
 
 // The per-cell work arrays (a window of z planes in the ghosted layout), read only by the face loops.
 struct Work {
@@ -67,7 +67,8 @@ struct FaceArgs {
   std::ptrdiff_t sD = 0;           // stride of the face's direction (ghosted layout)
   std::ptrdiff_t s1 = 0, s2 = 0;   // strides of the tangential directions, 0 where inactive
   double idD = 0, q1 = 0, q2 = 0;  // 1/dx_D and 1/(4 dx_E) of the tangential ones
-  double eps4 = 0;                 // lateral fourth-difference coefficient (central_dissipation)
+  double eps4 = 0;                 // lateral fourth-difference coefficient (central_dissipation, _shock)
+  double k2 = 0;                   // lateral second-difference coefficient (central_shock)
   const Closures* cl = nullptr;
   // Inelastic wall plane only: the gas cell is R + in_off; the loss leaves the gas.
   std::ptrdiff_t in_off = 0;
@@ -97,7 +98,7 @@ CONT_INLINE void face_run(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f
   double* __restrict F3 = a.F[3] + f0;
   double* __restrict F4 = a.F[4] + f0;
   const std::ptrdiff_t sD = a.sD, s1 = a.s1, s2 = a.s2;
-  const double idD = a.idD, q1 = a.q1, q2 = a.q2, eps4 = a.eps4;
+  const double idD = a.idD, q1 = a.q1, q2 = a.q2, eps4 = a.eps4, k2 = a.k2;
   const Closures cl = *a.cl;
   const std::ptrdiff_t in_off = a.in_off;
   const bool plate = a.plate;
@@ -127,7 +128,7 @@ CONT_INLINE void face_run(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f
     tau[D] += (lam - (2.0 / 3.0) * mu) * div;
 
     double Ff[ndof];
-    if constexpr (I == Inviscid::central || I == Inviscid::central_dissipation) {
+    if constexpr (I == Inviscid::central || I == Inviscid::central_dissipation || I == Inviscid::central_shock) {
       const double nf = 0.5 * (n[L] + n[R]);
       const double pf = 0.5 * (p[L] + p[R]);
       const double Ef = 0.5 * (E[L] + E[R]);
@@ -147,6 +148,24 @@ CONT_INLINE void face_run(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f
         Ff[2] += d * (n[RR] * uy[RR] - 3.0 * n[R] * uy[R] + 3.0 * n[L] * uy[L] - n[LL] * uy[LL]);
         Ff[3] += d * (n[RR] * uz[RR] - 3.0 * n[R] * uz[R] + 3.0 * n[L] * uz[L] - n[LL] * uz[LL]);
         Ff[4] += d * (E[RR] - 3.0 * E[R] + 3.0 * E[L] - E[LL]);
+      }
+      if constexpr (I == Inviscid::central_shock) {
+        // The reference's JST pair (rhs_reference.cpp), the same operations in the same order.
+        const std::ptrdiff_t LL = L - sD, RR = R + sD;
+        const double s = std::max(std::fabs(uf[D]) + cs[L], std::fabs(uf[D]) + cs[R]);
+        const double sl = std::fabs(n[R] - 2.0 * n[L] + n[LL]) / (n[R] + 2.0 * n[L] + n[LL]);
+        const double sr = std::fabs(n[RR] - 2.0 * n[R] + n[L]) / (n[RR] + 2.0 * n[R] + n[L]);
+        const double e2 = k2 * std::max(sl, sr);
+        const double d = std::max(0.0, eps4 - e2) * s;
+        const double b = e2 * s;
+        Ff[0] += d * (n[RR] - 3.0 * n[R] + 3.0 * n[L] - n[LL]) - b * (n[R] - n[L]);
+        Ff[1] += d * (n[RR] * ux[RR] - 3.0 * n[R] * ux[R] + 3.0 * n[L] * ux[L] - n[LL] * ux[LL]) -
+                 b * (n[R] * ux[R] - n[L] * ux[L]);
+        Ff[2] += d * (n[RR] * uy[RR] - 3.0 * n[R] * uy[R] + 3.0 * n[L] * uy[L] - n[LL] * uy[LL]) -
+                 b * (n[R] * uy[R] - n[L] * uy[L]);
+        Ff[3] += d * (n[RR] * uz[RR] - 3.0 * n[R] * uz[R] + 3.0 * n[L] * uz[L] - n[LL] * uz[LL]) -
+                 b * (n[R] * uz[R] - n[L] * uz[L]);
+        Ff[4] += d * (E[RR] - 3.0 * E[R] + 3.0 * E[L] - E[LL]) - b * (E[R] - E[L]);
       }
     } else if constexpr (I == Inviscid::rusanov) {
       const FaceState sl{n[L], {ux[L], uy[L], uz[L]}, T[L], p[L], E[L], cs[L]};
@@ -367,6 +386,8 @@ FaceFn pick_face(RhsVariant v, Inviscid I, Limiter lim) {
       return pick_face<D, Inviscid::central, Limiter::mc, Wall>(v);
     case Inviscid::central_dissipation:
       return pick_face<D, Inviscid::central_dissipation, Limiter::mc, Wall>(v);
+    case Inviscid::central_shock:
+      return pick_face<D, Inviscid::central_shock, Limiter::mc, Wall>(v);
     case Inviscid::rusanov:
       return pick_face<D, Inviscid::rusanov, Limiter::mc, Wall>(v);
     case Inviscid::muscl:
@@ -549,11 +570,13 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
     a.q1 = 0.25 / m_model.spacing[e1];
     a.q2 = 0.25 / m_model.spacing[e2];
     a.eps4 = muscl_z && D != 2 ? m_model.lateral_dissipation : 0.0;
+    a.k2 = muscl_z && D != 2 ? m_model.lateral_shock : 0.0;
     a.cl = &m_closures;
     const FluxScheme scheme = muscl_z ? (D == 2 ? FluxScheme::muscl : FluxScheme::central) : m_model.flux;
-    const Inviscid inv = scheme == FluxScheme::central
-                             ? (a.eps4 > 0 ? Inviscid::central_dissipation : Inviscid::central)
-                             : (scheme == FluxScheme::rusanov ? Inviscid::rusanov : Inviscid::muscl);
+    const Inviscid inv =
+        scheme == FluxScheme::central
+            ? (a.k2 > 0 ? Inviscid::central_shock : (a.eps4 > 0 ? Inviscid::central_dissipation : Inviscid::central))
+            : (scheme == FluxScheme::rusanov ? Inviscid::rusanov : Inviscid::muscl);
     face[D] = pick_face(m_variant, D, false, inv, m_model.limiter);
     if (D == 2) wall_face = pick_face(m_variant, 2, true, inv, m_model.limiter);
   }

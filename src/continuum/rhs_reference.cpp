@@ -59,6 +59,7 @@ void ReferenceRhsKernel::face_fluxes(const Box& b) {
   const FluxScheme scheme =
       m_model.flux == FluxScheme::muscl_z ? (D == 2 ? FluxScheme::muscl : FluxScheme::central) : m_model.flux;
   const double eps4 = m_model.flux == FluxScheme::muscl_z && D != 2 ? m_model.lateral_dissipation : 0.0;
+  const double k2 = m_model.flux == FluxScheme::muscl_z && D != 2 ? m_model.lateral_shock : 0.0;
 
   std::array<int, 3> fs = b.size;
   fs[D] += 1;
@@ -110,7 +111,29 @@ void ReferenceRhsKernel::face_fluxes(const Box& b) {
           Ff[3] = mflux * uf[2];
           Ff[1 + D] += pf;
           Ff[4] = (Ef + pf) * uf[D];
-          if (eps4 > 0) {
+          if (k2 > 0) {
+            // Second-difference dissipation switched on by a density sensor (Jameson-Schmidt-Turkel),
+            // with the fourth difference below reduced by it: at a steep lateral free surface (a
+            // stripe's flank falling to the floor density) the central flux is not positive; there
+            // e2 -> k2 (k2 = 1/2: the Rusanov flux) and the fourth difference is off; in the smooth
+            // layer the sensor is ~(k dx)^2 times the pattern's relative amplitude.
+            const std::ptrdiff_t LL = L - sD, RR = R + sD;
+            const double s = std::max(std::fabs(uf[D]) + m_c[L], std::fabs(uf[D]) + m_c[R]);
+            const double sl = std::fabs(m_n[R] - 2.0 * m_n[L] + m_n[LL]) / (m_n[R] + 2.0 * m_n[L] + m_n[LL]);
+            const double sr = std::fabs(m_n[RR] - 2.0 * m_n[R] + m_n[L]) / (m_n[RR] + 2.0 * m_n[R] + m_n[L]);
+            const double e2 = k2 * std::max(sl, sr);
+            const double a = std::max(0.0, eps4 - e2) * s;
+            const double b = e2 * s;
+            auto d3 = [&](const std::vector<double>& w) { return w[RR] - 3.0 * w[R] + 3.0 * w[L] - w[LL]; };
+            auto d3m = [&](const std::vector<double>& w) {
+              return m_n[RR] * w[RR] - 3.0 * m_n[R] * w[R] + 3.0 * m_n[L] * w[L] - m_n[LL] * w[LL];
+            };
+            Ff[0] += a * d3(m_n) - b * (m_n[R] - m_n[L]);
+            Ff[1] += a * d3m(m_ux) - b * (m_n[R] * m_ux[R] - m_n[L] * m_ux[L]);
+            Ff[2] += a * d3m(m_uy) - b * (m_n[R] * m_uy[R] - m_n[L] * m_uy[L]);
+            Ff[3] += a * d3m(m_uz) - b * (m_n[R] * m_uz[R] - m_n[L] * m_uz[L]);
+            Ff[4] += a * d3(m_E) - b * (m_E[R] - m_E[L]);
+          } else if (eps4 > 0) {
             // Fourth-difference dissipation (muscl_z's lateral faces): damps the odd-even modes the
             // central flux leaves alone, ~(k dx)^4 weaker at the pattern's wavelength.
             const std::ptrdiff_t LL = L - sD, RR = R + sD;

@@ -21,6 +21,13 @@ set_tests_properties(continuum.main.unknown_option PROPERTIES PASS_REGULAR_EXPRE
 add_test(NAME continuum.compare_profiles COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_profiles.py)
 set_tests_properties(continuum.compare_profiles PROPERTIES LABELS unit)
 
+# Stripes grown to saturation (the sensitivity setting nu_t = 0.60): the step must not collapse at their
+# flanks (regression: it did with the central lateral flux alone).
+add_test(NAME continuum.saturated_stripes
+         COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/saturated_stripes.py $<TARGET_FILE:shaker-continuum>
+                 saturated_stripes)
+set_tests_properties(continuum.saturated_stripes PROPERTIES LABELS regression TIMEOUT 600 ENVIRONMENT "${SHAKER_MPI_ENV}")
+
 # Hard cases (validation label, -DSHAKER_VALIDATION=ON): 500 cycles of the uniform column at
 # Gamma = 1.7, 2.2, 3.0 x f* = 0.25, 0.4174, 0.6, and a 3-D 12 x 12 layer at Gamma = 3.0.
 if(SHAKER_VALIDATION)

@@ -121,6 +121,13 @@ TEST(Kernel, FastVariantsEqualReferenceBitForBit) {
     s.model.lateral_dissipation = 0;
     vs.push_back({"thermal plate", s});
   }
+  for (double eps4 : {1.0 / 32.0, 0.0}) {
+    auto s = base({7, 5, 24}, true);  // muscl_z with the sensor-switched lateral second difference
+    s.model.flux = FluxScheme::muscl_z;
+    s.model.lateral_shock = 0.5;
+    s.model.lateral_dissipation = eps4;
+    vs.push_back({"lateral shock eps4 " + std::to_string(eps4), s});
+  }
   for (auto flux : {FluxScheme::central, FluxScheme::muscl_z}) {
     auto s = base({1, 1, 64}, true);  // the column
     s.model.flux = flux;

@@ -51,6 +51,7 @@ struct ModelParams {
   WallBC bottom, top;  // plate and ceiling conditions
   FluxScheme flux = FluxScheme::muscl_z;
   double lateral_dissipation = 1.0 / 32.0;  // muscl_z: fourth-difference coefficient on x, y faces
+  double lateral_shock = 0.5;               // muscl_z: second-difference coefficient k2 (density sensor)
   Limiter limiter = Limiter::mc;            // FluxScheme::muscl only
   double density_floor = 1e-6;              // n_floor [1/sigma^3]
   double temperature_floor = 1e-6;          // T_floor [m g sigma]
