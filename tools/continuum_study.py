@@ -18,7 +18,7 @@ together with wall seconds per cycle and steps per cycle.
 --study scheme_psi instead runs the quasi-2-D box of the onset scan (scenes/paper-42-onset.yaml, -ly 6,
 ceiling 40 sigma, dz = 0.5, the pattern-forming sensitivity setting -cont_nu_transport 0.60, seed 1,
 Gamma = 1.9, --cycles 26 0: the lambda = 21 sigma mode grows from the 1 % initial noise by ~4 orders of
-magnitude in <psi^2>; the step collapses at cycle ~28, when the stripes are large) from the same initial
+magnitude in <psi^2>; before -cont_lateral_shock the step collapsed at cycle ~28, when the stripes were large) from the same initial
 condition for every variant, and reports against the reference variant, from /series and /fields/zcm:
     err_psi (growth)  = max over cycles >= --psi_from of |<psi^2>/<psi^2>_ref - 1|
     err_psi (last)    = |<psi^2>/<psi^2>_ref - 1| at the last cycle
@@ -27,6 +27,10 @@ condition for every variant, and reports against the reference variant, from /se
     err <z_cm>        = max over cycles of |mean z_cm - ref| (sigma)
 with wall seconds, steps and RHS evaluations (steps x stages) per cycle, and the raw positivity failures
 (n <= 0 or E < kinetic energy before the floors reset the cell) per cell update.
+
+    err_psi (mean of last 5) = |mean of the last 5 <psi^2> / the reference's - 1| (the saturated value
+                               when the run reaches saturation)
+--variants "label:options" ... replaces a psi study's variant list (reference: --reference, else the last).
 
 Options: --exe (default build/continuum/bin/shaker-continuum), --out (scratch dir), --cycles T A
 (transient, averaged), --phases P, --gamma, --extra "options for every run", --keep (reuse results).
@@ -161,6 +165,9 @@ def run_variants(a, variants, scene, cycles, gamma, extra, reader=None):
 
 def psi_study(a):
     variants, ref, scene, base, gamma, cycles = PSI_STUDIES[a.study]
+    if a.variants:  # --variants "label:options" ... replace the study's list (--reference, else the last)
+        variants = [tuple(v.split(":", 1)) for v in a.variants]
+        ref = a.reference or variants[-1][0]
     scene = a.scene or os.path.join(ROOT, scene)
     gamma = a.gamma if a.gamma is not None else gamma
     cycles = a.cycles or cycles
@@ -170,13 +177,13 @@ def psi_study(a):
     print(f"\nstudy {a.study}: {os.path.relpath(scene, ROOT)} `{extra}`, Gamma = {gamma}, {cycles[0]} cycles, "
           f"reference '{ref}'; <psi^2> errors over cycles >= {a.psi_from}\n")
     print("| variant | options | max rel err <psi^2> (growth) | rel err <psi^2> (last cycle) | growth rate of "
-          "<psi^2> /cycle (last 10) | max abs err z_cm(x, y) (sigma) | max abs err <z_cm> (sigma) | s / cycle | "
+          "<psi^2> /cycle (last 10) | rel err <psi^2> (mean of last 5 cycles) | max abs err z_cm(x, y) (sigma) | max abs err <z_cm> (sigma) | s / cycle | "
           "steps / cycle | RHS evals / cycle | raw negatives / cell update |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for label, opts in variants:
         r = results[label]
         if r is None:
-            print(f"| {label} | `{opts}` | failed | | | | | | | | |")
+            print(f"| {label} | `{opts}` | failed | | | | | | | | | |")
             continue
         scheme = shlex.split(opts)[shlex.split(opts).index("-cont_scheme") + 1] if "-cont_scheme" in opts else "ssp2"
         last = r["cycle"][-10:]
@@ -186,12 +193,13 @@ def psi_study(a):
             sel = r["cycle"][:n] >= a.psi_from
             rel = np.abs(r["psi2"][:n] / r0["psi2"][:n] - 1)
             ep, el = f"{np.max(rel[sel]):.2e}", f"{rel[n - 1]:.2e}"
+            e5 = f"{abs(np.mean(r['psi2'][n - 5:n]) / np.mean(r0['psi2'][n - 5:n]) - 1):.2e}"
             em = f"{np.max(np.abs(r['mean'][:n] - r0['mean'][:n])):.2e}"
             common = sorted(set(r["zcm"]) & set(r0["zcm"]))
             ez = f"{max(np.max(np.abs(r['zcm'][c] - r0['zcm'][c])) for c in common):.2e}" if common else "n/a"
         else:
-            ep = el = em = ez = "(ref)"
-        print(f"| {label} | `{opts}` | {ep} | {el} | {rate:+.4f} | {ez} | {em} | {r['wall']:.3g} | "
+            ep = el = em = ez = e5 = "(ref)"
+        print(f"| {label} | `{opts}` | {ep} | {el} | {rate:+.4f} | {e5} | {ez} | {em} | {r['wall']:.3g} | "
               f"{r['steps']:.0f} | {r['steps'] * STAGES[scheme]:.0f} | {r['negative']:.1e} |")
     if r0 is not None:
         print("\nreference <psi^2> per cycle:", " ".join(f"{int(c)}:{p:.3e}" for c, p in zip(r0["cycle"], r0["psi2"])))
