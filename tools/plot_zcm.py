@@ -69,20 +69,33 @@ def main(argv=None):
     else:
         vmin, vmax, cmap = min(d.min() for d in data), max(d.max() for d in data), "viridis"
     n = len(data)
-    fig, axes = plt.subplots(1, n, figsize=(4.2 * n + 0.8, 4.0 * ly / lx + 0.6), squeeze=False)
-    for ax, d, name, m in zip(axes[0], data, pick, meta):
+    thin = lx > 4 * ly  # e.g. the 168 x 10 dispersion box: wider panels and the y-averaged profile below
+    if thin:
+        w = 9.0
+        fig, axes = plt.subplots(2, n, figsize=(w * n + 0.8, w * ly / lx + 2.6), squeeze=False,
+                                 gridspec_kw={"height_ratios": [max(w * ly / lx, 0.4), 1.6]})
+    else:
+        fig, axes = plt.subplots(1, n, figsize=(4.2 * n + 0.8, 4.0 * ly / lx + 0.6), squeeze=False)
+    for k, (ax, d, name, m) in enumerate(zip(axes[0], data, pick, meta)):
         im = ax.imshow(d, origin="lower", extent=(0, lx, 0, ly), vmin=vmin, vmax=vmax, cmap=cmap,
-                       interpolation="nearest")
+                       interpolation="nearest", aspect="auto" if thin else "equal")
         label = f"cycle {int(m['cycle'])}" if "cycle" in m else f"sample {int(name)}"
         if "time" in m:
             label += f", t = {float(m['time']):.4g}"
         ax.set_title(label, fontsize=9)
-        ax.set_xlabel("x / sigma")
         ax.set_ylabel("y / sigma")
+        if thin:
+            x = (np.arange(d.shape[1]) + 0.5) * lx / d.shape[1]
+            axes[1][k].plot(x, d.mean(axis=0), "-")
+            axes[1][k].set_xlim(0, lx)
+            axes[1][k].set_xlabel("x / sigma")
+            axes[1][k].set_ylabel(("psi" if a.psi else "z_cm") + ", mean over y")
+        else:
+            ax.set_xlabel("x / sigma")
     cb = fig.colorbar(im, ax=axes[0].tolist(), shrink=0.85)
     cb.set_label(("psi" if a.psi else "z_cm") + " / sigma")
     fig.suptitle(f"{model} {a.field}: {a.results}", fontsize=8)
-    fig.savefig(a.output, dpi=110)
+    fig.savefig(a.output, dpi=110, bbox_inches="tight")
     print(f"plot_zcm: wrote {a.output} ({a.field} {', '.join(pick)})")
 
 
