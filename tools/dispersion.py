@@ -62,10 +62,12 @@ def collect(root, field):
         box = (float(cfg["gamma"]), lx, float(cfg["ly"]))
         m, _ = dominant_m(path, field, n_avg)
         series = shakerio.load_series(path)
+        # MD's summary has the cycle count; the continuum's does not: its series has one row per cycle.
+        cycles = int(s["cycles"]) if "cycles" in s else len(series["wavelength_x"])
         wx = series["wavelength_x"][-n_avg:]
         share = float(np.mean(np.isclose(wx, lx / m))) if m > 0 else float("nan")
         rows.append([fstar, m, lx / m, lx / (m + 0.5), lx / (m - 0.5) if m > 1 else float("inf"),
-                     fit_wavelength(fstar, depth), share, s["psi2_mean"], s["pmax_mean"], int(s["cycles"])])
+                     fit_wavelength(fstar, depth), share, s["psi2_mean"], s["pmax_mean"], cycles])
     return sorted(rows), box
 
 

@@ -22,7 +22,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 TOOL = os.path.join(HERE, "..", "..", "tools", "dispersion.py")
 
 
-def write(path, fstar, rng):
+def write(path, fstar, rng, with_cycles):
     lx, ly, nx, ny, n_tr, n_avg = 168.0, 10.0, 84, 5, 30, 20
     x = (np.arange(nx) + 0.5) * lx / nx
     with h5py.File(path, "w") as f:
@@ -40,7 +40,9 @@ def write(path, fstar, rng):
             z = 4.0 + np.tile(row, (ny, 1)) + 0.1 * rng.standard_normal((ny, nx))
             f["fields/zcm/%09d" % (i + 1)] = z
         s = f.create_group("summary").attrs
-        s["psi2_mean"], s["pmax_mean"], s["cycles"] = 0.5, 0.9, float(n_tr + n_avg)
+        s["psi2_mean"], s["pmax_mean"] = 0.5, 0.9
+        if with_cycles:  # MD's summary has it; the continuum's does not (the series' length is used)
+            s["cycles"] = float(n_tr + n_avg)
 
 
 def main():
@@ -48,7 +50,7 @@ def main():
     with tempfile.TemporaryDirectory() as root:
         for fs in ("0.25", "0.4174"):
             os.makedirs(os.path.join(root, "fstar-" + fs))
-            write(os.path.join(root, "fstar-" + fs, "results.h5"), float(fs), rng)
+            write(os.path.join(root, "fstar-" + fs, "results.h5"), float(fs), rng, fs == "0.25")
         os.makedirs(os.path.join(root, "fstar-0.3"))  # an unfinished run (no results file) is skipped
         subprocess.run([sys.executable, TOOL, root, "--no-plot"], check=True)
         with open(os.path.join(root, "dispersion.csv")) as f:
@@ -63,6 +65,7 @@ def main():
         assert abs(float(r["share"]) - 0.75) < 1e-12, r
         fit = depth * (1 + 1.1 * fs ** -1.32)
         assert abs(float(r["lambda_fit"]) / fit - 1) < 1e-3, (r, fit)
+        assert int(r["cycles"]) == 50, r
     print("dispersion tool: m = 7 from the averaged window, interval, share and fit as constructed")
 
 
