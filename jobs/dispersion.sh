@@ -6,7 +6,8 @@
 # quantisation interval lambda = 168/m, against the experimental fit lambda/H = 1 + 1.1 f*^-1.32.
 #
 #   FSTARS="0.15 0.2 0.25 0.3 0.35 0.4174 0.45" CYCLES="400 100" OUTDIR=runs/dispersion jobs/dispersion.sh
-#   MODEL=continuum NTASKS=2 ... runs the continuum model on the same scene (its own run lengths apply).
+#   MODEL=continuum NTASKS=2 ... runs the continuum model on the same scene (its own run lengths apply);
+#   COMPARE=runs/dispersion-md adds another scan's points to the plot (MD circles, continuum squares).
 # MD runs one rank each (the engine is serial); on a cluster submit one job per f* instead
 # (jobs/slurm-sweep.sbatch with PARAM=fstar) and run only the collection here afterwards.
 set -euo pipefail
@@ -29,4 +30,4 @@ for fs in $FSTARS; do
     -output "$dir" "${RESTART[@]}" -progress_interval 120 ${OPTS:-} >"$dir/log.txt" 2>&1 ||
     { echo "  failed (see $dir/log.txt)"; }
 done
-"$SHAKER_PYTHON" "$SHAKER_ROOT/tools/dispersion.py" "$OUTDIR"
+"$SHAKER_PYTHON" "$SHAKER_ROOT/tools/dispersion.py" "$OUTDIR" ${COMPARE:-}

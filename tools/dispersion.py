@@ -8,9 +8,10 @@ L_x / m; the interval quoted is the quantisation one, [L_x / (m + 1/2), L_x / (m
 error bars come from this alone). Also: the share of the averaged samples whose own strongest k_x is m
 (series column wavelength_x), <psi^2>, P_max, and the experimental fit lambda/H = 1 + 1.1 f*^-1.32
 (Umbanhowar & Swinney, quoted by the seed paper) with H = areal_density (pi/6) / pour_fraction.
-Writes <dir>/dispersion.csv and <dir>/dispersion.png.
+Writes <dir>/dispersion.csv for each scan and <first dir>/dispersion.png with every scan's points
+(e.g. MD and continuum, as in the paper's figure).
 
-  tools/dispersion.py runs/dispersion [--field zcm] [--no-plot]
+  tools/dispersion.py runs/dispersion [runs/dispersion-cont ...] [--field zcm] [--no-plot]
 """
 import argparse
 import glob
@@ -71,45 +72,64 @@ def collect(root, field):
     return sorted(rows), box
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("root")
-    ap.add_argument("--field", default="zcm", help="z_cm field to analyse (default zcm, the 2 sigma bins)")
-    ap.add_argument("--no-plot", action="store_true")
-    a = ap.parse_args()
-    rows, box = collect(a.root, a.field)
-    if not rows:
-        sys.exit("dispersion: no finished runs under " + a.root)
+def print_table(rows):
     print("| f* | m | λ (σ) | quantisation interval | fit λ (σ) | λ / fit | share of samples | ⟨ψ²⟩ | P_max | cycles |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r[0]:.4g} | {r[1]} | {r[2]:.1f} | [{r[3]:.1f}, {r[4]:.1f}] | {r[5]:.1f} | {r[2] / r[5]:.2f} | "
               f"{r[6]:.2f} | {r[7]:.3f} | {r[8]:.3f} | {r[9]} |")
-    with open(os.path.join(a.root, "dispersion.csv"), "w") as f:
-        f.write(",".join(COLUMNS) + "\n")
-        for r in rows:
-            f.write(",".join(repr(x) for x in r) + "\n")
+
+
+def model_of(root):
+    for d in sorted(glob.glob(os.path.join(root, "fstar-*", "results.h5"))):
+        return str(shakerio.load_provenance(d).get("model", os.path.basename(root.rstrip("/"))))
+    return os.path.basename(root.rstrip("/"))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("roots", nargs="+", help="scan directories (several: e.g. an MD and a continuum scan, "
+                    "plotted together; the CSV goes into each, the PNG into the first)")
+    ap.add_argument("--field", default="zcm", help="z_cm field to analyse (default zcm, the 2 sigma bins)")
+    ap.add_argument("--no-plot", action="store_true")
+    a = ap.parse_args()
+    scans = []
+    for root in a.roots:
+        rows, box = collect(root, a.field)
+        if not rows:
+            sys.exit("dispersion: no finished runs under " + root)
+        print(f"\n{model_of(root)}: {root}\n")
+        print_table(rows)
+        with open(os.path.join(root, "dispersion.csv"), "w") as f:
+            f.write(",".join(COLUMNS) + "\n")
+            for r in rows:
+                f.write(",".join(repr(x) for x in r) + "\n")
+        scans.append((model_of(root), rows, box))
     if a.no_plot:
         return
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fs = np.array([r[0] for r in rows])
-    lam = np.array([r[2] for r in rows])
-    lo = lam - np.array([r[3] for r in rows])
-    hi = np.array([r[4] for r in rows]) - lam
-    depth = rows[0][5] / (1.0 + 1.1 * rows[0][0] ** -1.32)
+    rows0 = scans[0][1]
+    depth = rows0[0][5] / (1.0 + 1.1 * rows0[0][0] ** -1.32)
     x = np.linspace(0.13, 0.5, 200)
     fig, ax = plt.subplots(figsize=(5, 4))
     ax.fill_between(x, fit_wavelength(x, depth, 1.29), fit_wavelength(x, depth, 1.35), color="0.85")
     ax.plot(x, fit_wavelength(x, depth), "k-", label="λ/H = 1 + 1.1 f*$^{-1.32}$ (experiment)")
-    ax.errorbar(fs, lam, [lo, hi], fmt="o", capsize=3, label="shaker (quantisation interval)")
+    for k, (model, rows, _) in enumerate(scans):
+        fs = np.array([r[0] for r in rows])
+        lam = np.array([r[2] for r in rows])
+        lo = lam - np.array([r[3] for r in rows])
+        hi = np.array([r[4] for r in rows]) - lam
+        shift = 0.004 * (k - 0.5 * (len(scans) - 1))  # side by side where the models agree
+        ax.errorbar(fs + shift, lam, [lo, hi], fmt="os^v"[k % 4], capsize=3, mfc="none" if k else None,
+                    label=f"{model} (quantisation interval)")
     ax.set_xlabel("f*")
     ax.set_ylabel("λ (σ)")
-    ax.set_title("Dispersion, Γ = %g, %g × %g box" % box)
+    ax.set_title("Dispersion, Γ = %g, %g × %g box" % scans[0][2])
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(a.root, "dispersion.png"), dpi=110)
+    fig.savefig(os.path.join(a.roots[0], "dispersion.png"), dpi=110)
 
 
 if __name__ == "__main__":
