@@ -8,7 +8,8 @@ L_x / m; the interval quoted is the quantisation one, [L_x / (m + 1/2), L_x / (m
 error bars come from this alone). Also: the share of the averaged samples whose own strongest k_x is m
 (series column wavelength_x), <psi^2>, P_max, and the experimental fit lambda/H = 1 + 1.1 f*^-1.32
 (Umbanhowar & Swinney, quoted by the seed paper) with H = areal_density (pi/6) / pour_fraction.
-Writes <dir>/dispersion.csv for each scan and <first dir>/dispersion.png with every scan's points
+A run counts as flat (no pattern; listed, not plotted) if <psi^2> < --flat_psi2 (1e-3 sigma^2) or
+P_max < --flat_pmax (0.3). Writes <dir>/dispersion.csv for each scan and <first dir>/dispersion.png with every scan's points
 (e.g. MD and continuum, as in the paper's figure).
 
   tools/dispersion.py runs/dispersion [runs/dispersion-cont ...] [--field zcm] [--no-plot]
@@ -72,12 +73,20 @@ def collect(root, field):
     return sorted(rows), box
 
 
-def print_table(rows):
-    print("| f* | m | λ (σ) | quantisation interval | fit λ (σ) | λ / fit | share of samples | ⟨ψ²⟩ | P_max | cycles |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+def patterned(r, flat_psi2, flat_pmax):
+    """A run has stripes unless its <psi^2> or its P_max is below the thresholds (a flat layer's
+    strongest mode is noise: the continuum's flat layer has <psi^2> ~ 1e-8, MD's disordered one P_max
+    ~ 0.1-0.2)."""
+    return r[7] >= flat_psi2 and r[8] >= flat_pmax
+
+
+def print_table(rows, flat_psi2, flat_pmax):
+    print("| f* | m | λ (σ) | quantisation interval | fit λ (σ) | λ / fit | share of samples | ⟨ψ²⟩ | P_max | cycles | state |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
+        state = "stripes" if patterned(r, flat_psi2, flat_pmax) else "no pattern"
         print(f"| {r[0]:.4g} | {r[1]} | {r[2]:.1f} | [{r[3]:.1f}, {r[4]:.1f}] | {r[5]:.1f} | {r[2] / r[5]:.2f} | "
-              f"{r[6]:.2f} | {r[7]:.3f} | {r[8]:.3f} | {r[9]} |")
+              f"{r[6]:.2f} | {r[7]:.3g} | {r[8]:.3f} | {r[9]} | {state} |")
 
 
 def model_of(root):
@@ -91,6 +100,8 @@ def main():
     ap.add_argument("roots", nargs="+", help="scan directories (several: e.g. an MD and a continuum scan, "
                     "plotted together; the CSV goes into each, the PNG into the first)")
     ap.add_argument("--field", default="zcm", help="z_cm field to analyse (default zcm, the 2 sigma bins)")
+    ap.add_argument("--flat_psi2", type=float, default=1e-3, help="no pattern below this <psi^2> (sigma^2)")
+    ap.add_argument("--flat_pmax", type=float, default=0.3, help="no pattern below this P_max")
     ap.add_argument("--no-plot", action="store_true")
     a = ap.parse_args()
     scans = []
@@ -99,7 +110,7 @@ def main():
         if not rows:
             sys.exit("dispersion: no finished runs under " + root)
         print(f"\n{model_of(root)}: {root}\n")
-        print_table(rows)
+        print_table(rows, a.flat_psi2, a.flat_pmax)
         with open(os.path.join(root, "dispersion.csv"), "w") as f:
             f.write(",".join(COLUMNS) + "\n")
             for r in rows:
@@ -117,6 +128,13 @@ def main():
     ax.fill_between(x, fit_wavelength(x, depth, 1.29), fit_wavelength(x, depth, 1.35), color="0.85")
     ax.plot(x, fit_wavelength(x, depth), "k-", label="λ/H = 1 + 1.1 f*$^{-1.32}$ (experiment)")
     for k, (model, rows, _) in enumerate(scans):
+        flat = [r[0] for r in rows if not patterned(r, a.flat_psi2, a.flat_pmax)]
+        rows = [r for r in rows if patterned(r, a.flat_psi2, a.flat_pmax)]
+        if flat:
+            model += ", no pattern at f* = " + ", ".join("%g" % f for f in flat)
+        if not rows:
+            ax.plot([], [], "os^v"[k % 4], label=model)
+            continue
         fs = np.array([r[0] for r in rows])
         lam = np.array([r[2] for r in rows])
         lo = lam - np.array([r[3] for r in rows])

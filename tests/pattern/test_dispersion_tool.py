@@ -52,6 +52,10 @@ def main():
             os.makedirs(os.path.join(root, "fstar-" + fs))
             write(os.path.join(root, "fstar-" + fs, "results.h5"), float(fs), rng, fs == "0.25")
         os.makedirs(os.path.join(root, "fstar-0.3"))  # an unfinished run (no results file) is skipped
+        subprocess.run([sys.executable, TOOL, root, "--flat_psi2", "0.6"], check=True, stdout=subprocess.PIPE)
+        out = subprocess.run([sys.executable, TOOL, root, "--flat_psi2", "0.6", "--no-plot"], check=True,
+                             stdout=subprocess.PIPE, text=True).stdout
+        assert out.count("no pattern") == 2 and "stripes" not in out, out  # <psi^2> = 0.5 < 0.6: both flat
         subprocess.run([sys.executable, TOOL, root, "--no-plot"], check=True)
         with open(os.path.join(root, "dispersion.csv")) as f:
             rows = list(csv.DictReader(f))
