@@ -8,8 +8,9 @@ L_x / m; the interval quoted is the quantisation one, [L_x / (m + 1/2), L_x / (m
 error bars come from this alone). Also: the share of the averaged samples whose own strongest k_x is m
 (series column wavelength_x), <psi^2>, P_max, and the experimental fit lambda/H = 1 + 1.1 f*^-1.32
 (Umbanhowar & Swinney, quoted by the seed paper) with H = areal_density (pi/6) / pour_fraction.
-A run counts as flat (no pattern; listed, not plotted) if <psi^2> < --flat_psi2 (1e-3 sigma^2) or
-P_max < --flat_pmax (0.3). Writes <dir>/dispersion.csv for each scan and <first dir>/dispersion.png with every scan's points
+A run counts as without pattern (listed, not plotted) if <psi^2> < --flat_psi2 (1e-3 sigma^2, a flat
+layer) or the dominant mode and its harmonics hold less than --min_share (0.4) of the x power
+("mode share"; disorder). Writes <dir>/dispersion.csv for each scan and <first dir>/dispersion.png with every scan's points
 (e.g. MD and continuum, as in the paper's figure).
 
   tools/dispersion.py runs/dispersion [runs/dispersion-cont ...] [--field zcm] [--no-plot]
@@ -26,7 +27,8 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import shakerio  # noqa: E402
 
-COLUMNS = ["fstar", "m", "lambda", "lambda_lo", "lambda_hi", "lambda_fit", "share", "psi2", "pmax", "cycles"]
+COLUMNS = ["fstar", "m", "lambda", "lambda_lo", "lambda_hi", "lambda_fit", "share", "psi2", "pmax", "cycles",
+           "mode_share"]
 
 
 def fit_wavelength(fstar, depth, exponent=1.32):
@@ -62,31 +64,34 @@ def collect(root, field):
         depth = float(cfg["areal_density"]) * (math.pi / 6) / float(cfg["pour_fraction"])
         n_avg = int(cfg["average_cycles"])
         box = (float(cfg["gamma"]), lx, float(cfg["ly"]))
-        m, _ = dominant_m(path, field, n_avg)
+        m, power = dominant_m(path, field, n_avg)
+        # Stripes put most of the x power into their mode and its harmonics (peaked heaps); a disordered
+        # layer spreads it (measured: stripes 0.54-1.0, MD's disorder at f* = 0.45 0.28).
+        mode_share = float(sum(power[k] for k in range(m, len(power), m)) / power.sum()) if m > 0 else 0.0
         series = shakerio.load_series(path)
         # MD's summary has the cycle count; the continuum's does not: its series has one row per cycle.
         cycles = int(s["cycles"]) if "cycles" in s else len(series["wavelength_x"])
         wx = series["wavelength_x"][-n_avg:]
         share = float(np.mean(np.isclose(wx, lx / m))) if m > 0 else float("nan")
         rows.append([fstar, m, lx / m, lx / (m + 0.5), lx / (m - 0.5) if m > 1 else float("inf"),
-                     fit_wavelength(fstar, depth), share, s["psi2_mean"], s["pmax_mean"], cycles])
+                     fit_wavelength(fstar, depth), share, s["psi2_mean"], s["pmax_mean"], cycles, mode_share])
     return sorted(rows), box
 
 
-def patterned(r, flat_psi2, flat_pmax):
-    """A run has stripes unless its <psi^2> or its P_max is below the thresholds (a flat layer's
-    strongest mode is noise: the continuum's flat layer has <psi^2> ~ 1e-8, MD's disordered one P_max
-    ~ 0.1-0.2)."""
-    return r[7] >= flat_psi2 and r[8] >= flat_pmax
+def patterned(r, flat_psi2, min_share):
+    """A run has stripes unless its <psi^2> is below flat_psi2 (the continuum's flat layer: ~1e-8) or
+    its dominant mode and harmonics hold less than min_share of the x power (MD's disorder)."""
+    return r[7] >= flat_psi2 and r[10] >= min_share
 
 
-def print_table(rows, flat_psi2, flat_pmax):
-    print("| f* | m | λ (σ) | quantisation interval | fit λ (σ) | λ / fit | share of samples | ⟨ψ²⟩ | P_max | cycles | state |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+def print_table(rows, flat_psi2, min_share):
+    print("| f* | m | λ (σ) | quantisation interval | fit λ (σ) | λ / fit | share of samples | ⟨ψ²⟩ | P_max | cycles | "
+          "mode share | state |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        state = "stripes" if patterned(r, flat_psi2, flat_pmax) else "no pattern"
+        state = "stripes" if patterned(r, flat_psi2, min_share) else "no pattern"
         print(f"| {r[0]:.4g} | {r[1]} | {r[2]:.1f} | [{r[3]:.1f}, {r[4]:.1f}] | {r[5]:.1f} | {r[2] / r[5]:.2f} | "
-              f"{r[6]:.2f} | {r[7]:.3g} | {r[8]:.3f} | {r[9]} | {state} |")
+              f"{r[6]:.2f} | {r[7]:.3g} | {r[8]:.3f} | {r[9]} | {r[10]:.2f} | {state} |")
 
 
 def model_of(root):
@@ -101,7 +106,8 @@ def main():
                     "plotted together; the CSV goes into each, the PNG into the first)")
     ap.add_argument("--field", default="zcm", help="z_cm field to analyse (default zcm, the 2 sigma bins)")
     ap.add_argument("--flat_psi2", type=float, default=1e-3, help="no pattern below this <psi^2> (sigma^2)")
-    ap.add_argument("--flat_pmax", type=float, default=0.3, help="no pattern below this P_max")
+    ap.add_argument("--min_share", type=float, default=0.4,
+                    help="no pattern if the dominant x mode and its harmonics hold less of the x power")
     ap.add_argument("--no-plot", action="store_true")
     a = ap.parse_args()
     scans = []
@@ -110,7 +116,7 @@ def main():
         if not rows:
             sys.exit("dispersion: no finished runs under " + root)
         print(f"\n{model_of(root)}: {root}\n")
-        print_table(rows, a.flat_psi2, a.flat_pmax)
+        print_table(rows, a.flat_psi2, a.min_share)
         with open(os.path.join(root, "dispersion.csv"), "w") as f:
             f.write(",".join(COLUMNS) + "\n")
             for r in rows:
@@ -128,8 +134,8 @@ def main():
     ax.fill_between(x, fit_wavelength(x, depth, 1.29), fit_wavelength(x, depth, 1.35), color="0.85")
     ax.plot(x, fit_wavelength(x, depth), "k-", label="λ/H = 1 + 1.1 f*$^{-1.32}$ (experiment)")
     for k, (model, rows, _) in enumerate(scans):
-        flat = [r[0] for r in rows if not patterned(r, a.flat_psi2, a.flat_pmax)]
-        rows = [r for r in rows if patterned(r, a.flat_psi2, a.flat_pmax)]
+        flat = [r[0] for r in rows if not patterned(r, a.flat_psi2, a.min_share)]
+        rows = [r for r in rows if patterned(r, a.flat_psi2, a.min_share)]
         if flat:
             model += ", no pattern at f* = " + ", ".join("%g" % f for f in flat)
         if not rows:

@@ -6,7 +6,8 @@ samples dominated by m = 9 stripes, then 20 averaged samples with m = 7 (amplitu
 (0.6) and noise; 15 of the averaged samples' own wavelength_x is 24. The tool must pick m = 7 from the
 averaged window only (the transient's m = 9 carries more power in total: 30 x 1.5^2 > 20 x 1), give the
 quantisation interval [168/7.5, 168/6.5], the share 0.75 and the fit lambda = H (1 + 1.1 f*^-1.32),
-H = 6 (pi/6) / 0.58 = 5.4165 (exact up to print rounding: 1e-3 relative).
+H = 6 (pi/6) / 0.58 = 5.4165 (exact up to print rounding: 1e-3 relative), and the mode share (the x power
+in m = 7 and its harmonics) 1 / (1 + 0.6^2) = 0.735 less the noise's part.
 """
 import csv
 import math
@@ -70,6 +71,8 @@ def main():
         fit = depth * (1 + 1.1 * fs ** -1.32)
         assert abs(float(r["lambda_fit"]) / fit - 1) < 1e-3, (r, fit)
         assert int(r["cycles"]) == 50, r
+        # x power of the averaged window: m = 7 (amplitude 1) against m = 9 (0.6) and the noise: 1/1.36
+        assert 0.65 < float(r["mode_share"]) < 0.74, r
     print("dispersion tool: m = 7 from the averaged window, interval, share and fit as constructed")
 
 
