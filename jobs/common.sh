@@ -19,3 +19,14 @@ fi
 SCENE_OPT=()
 [ -n "${SCENE:-}" ] && SCENE_OPT=(-options_file_yaml "$SCENE")
 mkdir -p "$OUTDIR"
+# Resumable scans (one run directory per value): run_finished DIR is true once DIR/results.h5 has its
+# summary; resume_from DIR sets RESTART to resume DIR from its newest checkpoint (empty without one).
+run_finished() {
+  [ -f "$1/results.h5" ] &&
+    "$SHAKER_PYTHON" -c "import h5py,sys; sys.exit(0 if 'summary' in h5py.File(sys.argv[1],'r') else 1)" \
+      "$1/results.h5" 2>/dev/null
+}
+resume_from() {
+  RESTART=()
+  if ls "$1"/checkpoints/*.h5 >/dev/null 2>&1; then RESTART=(-restart latest); fi
+}

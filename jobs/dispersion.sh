@@ -18,13 +18,11 @@ SCENE="${SCENE:-$(dirname "$0")/../scenes/paper-dispersion-168x10.yaml}"
 source "$(dirname "$0")/common.sh"
 FSTARS="${FSTARS:-0.15 0.20 0.25 0.30 0.35 0.4174 0.45}"
 read -r TRANSIENT AVERAGE <<<"${CYCLES:-400 100}"
-finished() { "$SHAKER_PYTHON" -c "import h5py,sys; sys.exit(0 if 'summary' in h5py.File(sys.argv[1],'r') else 1)" "$1" 2>/dev/null; }
 for fs in $FSTARS; do
   dir="$OUTDIR/fstar-$fs"
   mkdir -p "$dir"
-  if [ -f "$dir/results.h5" ] && finished "$dir/results.h5"; then continue; fi
-  RESTART=()
-  if ls "$dir"/checkpoints/*.h5 >/dev/null 2>&1; then RESTART=(-restart latest); fi
+  if run_finished "$dir"; then continue; fi
+  resume_from "$dir"
   echo "dispersion ($MODEL): f* = $fs -> $dir"
   "${LAUNCH[@]}" "$EXE" "${SCENE_OPT[@]}" -fstar "$fs" -transient_cycles "$TRANSIENT" -average_cycles "$AVERAGE" \
     -output "$dir" "${RESTART[@]}" -progress_interval 120 ${OPTS:-} >"$dir/log.txt" 2>&1 ||

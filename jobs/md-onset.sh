@@ -16,13 +16,11 @@ NTASKS=1
 source "$(dirname "$0")/common.sh"
 GAMMAS="${GAMMAS:-1.70 1.80 1.90 1.95 2.00 2.05 2.10 2.15 2.20 2.30}"
 read -r TRANSIENT AVERAGE <<<"${CYCLES:-400 100}"
-finished() { "$SHAKER_PYTHON" -c "import h5py,sys; sys.exit(0 if 'summary' in h5py.File(sys.argv[1],'r') else 1)" "$1" 2>/dev/null; }
 for g in $GAMMAS; do
   dir="$OUTDIR/gamma-$g"
   mkdir -p "$dir"
-  if [ -f "$dir/results.h5" ] && finished "$dir/results.h5"; then continue; fi
-  RESTART=()
-  if ls "$dir"/checkpoints/md-*.h5 >/dev/null 2>&1; then RESTART=(-restart latest); fi
+  if run_finished "$dir"; then continue; fi
+  resume_from "$dir"
   echo "md onset: Gamma = $g -> $dir"
   "${LAUNCH[@]}" "$EXE" "${SCENE_OPT[@]}" -gamma "$g" -transient_cycles "$TRANSIENT" -average_cycles "$AVERAGE" \
     -output "$dir" "${RESTART[@]}" -progress_interval 120 ${OPTS:-} -log_view ":$dir/log_view.txt" \
