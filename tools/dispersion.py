@@ -19,7 +19,6 @@ import argparse
 import glob
 import math
 import os
-import re
 import sys
 
 import numpy as np
@@ -52,13 +51,7 @@ def collect(root, field):
     """Rows (COLUMNS) sorted by f*, and (Gamma, L_x, L_y) of the last run read."""
     rows = []
     box = (0.0, 0.0, 0.0)
-    for d in sorted(glob.glob(os.path.join(root, "fstar-*"))):
-        path = os.path.join(d, "results.h5")
-        if not re.search(r"fstar-[0-9.]+$", d) or not os.path.exists(path):
-            continue
-        s = shakerio.load_summary(path)
-        if "psi2_mean" not in s:
-            continue  # unfinished run
+    for path, s in shakerio.finished_runs(root, "fstar"):
         cfg = shakerio.load_config(path)
         lx, fstar = float(cfg["lx"]), float(cfg["fstar"])
         depth = float(cfg["areal_density"]) * (math.pi / 6) / float(cfg["pour_fraction"])

@@ -9,9 +9,7 @@ those of the per-cycle samples (correlated over a few cycles near onset, so they
   tools/md_onset.py runs/md-onset [--no-plot]
 """
 import argparse
-import glob
 import os
-import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -23,13 +21,7 @@ COLUMNS = ["gamma", "psi2", "psi2_sem", "pmax", "pmax_sem", "psi2_2s", "pmax_2s"
 
 def collect(root):
     rows = []
-    for d in glob.glob(os.path.join(root, "gamma-*")):
-        path = os.path.join(d, "results.h5")
-        if not re.search(r"gamma-[0-9.]+$", d) or not os.path.exists(path):
-            continue
-        s = shakerio.load_summary(path)
-        if "psi2_mean" not in s:
-            continue  # unfinished run
+    for _, s in shakerio.finished_runs(root, "gamma"):
         rows.append([float(s["gamma"]), s["psi2_mean"], s["psi2_sem"], s["pmax_mean"], s["pmax_sem"],
                      s.get("psi2_zcm2_mean", float("nan")), s.get("pmax_zcm2_mean", float("nan")),
                      s["layer_height_mean"], s["collisions_per_particle_cycle"], s["seconds_per_cycle"],

@@ -8,6 +8,10 @@ Needs h5py and numpy (Debian's /usr/bin/python3).
     cfg = shakerio.load_config("run.h5")        # {"gamma": 2.2, "seed": 1, ...}
     z = shakerio.load_field("run.h5", "zcm", 400)   # 2-D array [ny, nx]
 """
+import glob
+import os
+import re
+
 import h5py
 import numpy as np
 
@@ -64,6 +68,21 @@ def load_provenance(path):
     """model, code_version, command_line, ranks, host, date_utc, config_yaml (and restarts)."""
     with h5py.File(path, "r") as f:
         return _attrs(f["provenance"]) if "provenance" in f else {}
+
+
+def finished_runs(root, prefix):
+    """The finished runs of a scan directory: (path of results.h5, its summary) for every
+    <root>/<prefix>-<number>/results.h5 whose /summary holds psi2_mean (unfinished runs have none),
+    sorted by directory name."""
+    out = []
+    for d in sorted(glob.glob(os.path.join(root, prefix + "-*"))):
+        path = os.path.join(d, "results.h5")
+        if not re.search(prefix + r"-[0-9.]+$", d) or not os.path.exists(path):
+            continue
+        s = load_summary(path)
+        if "psi2_mean" in s:
+            out.append((path, s))
+    return out
 
 
 def load_summary(path):
