@@ -11,6 +11,7 @@
 #include "continuum/initial_condition.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/run_control.hpp"
 #include "io/checkpoint.hpp"
 #include "io/series.hpp"
 #include "io/signals.hpp"
@@ -107,6 +108,13 @@ RunSummary Simulation::run() {
     obs.nuz_sum() = f.read_all<double>("/profile_sums/nuz");
     obs.zcm_sum() = f.read_all<double>("/profile_sums/zcm");
     obs.count() = f.read_all<double>("/profile_sums/count");
+    // A restart that ends the transient later starts the averages (and the profiles) afresh.
+    if (core::restart_discards_window(cycle, static_cast<long long>(avg.n), m_scene.transient_cycles,
+                                      "transient_cycles")) {
+      avg = Averages{};
+      for (std::vector<double>* v : {&obs.density_sum(), &obs.nT_sum(), &obs.nuz_sum(), &obs.zcm_sum(), &obs.count()})
+        std::fill(v->begin(), v->end(), 0.0);
+    }
     const auto samples = static_cast<std::uint64_t>(f.attr_int("/checkpoint", "samples"));
     f.close();
     series.emplace(io::Series::reopen(m_comm, m_rc.results_path(), samples, "continuum", m_cfg));

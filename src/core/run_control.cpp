@@ -1,5 +1,10 @@
 #include "core/run_control.hpp"
 
+#include <algorithm>
+#include <string>
+
+#include "core/error.hpp"
+
 namespace core {
 
 const ParamTable& run_table() {
@@ -25,6 +30,15 @@ RunControl RunControl::from_config(const Config& cfg) {
   r.checkpoint_keep = static_cast<int>(cfg.integer("checkpoint_keep"));
   r.progress_interval = cfg.real("progress_interval");
   return r;
+}
+
+bool restart_discards_window(long long done, long long held, long long transient, const char* option) {
+  const long long wanted = std::max(0LL, done - transient);
+  if (held == wanted) return false;
+  if (wanted == 0) return true;
+  throw Error("-" + std::string(option) + " " + std::to_string(transient) + ": the checkpoint after " +
+              std::to_string(done) + " averaged the last " + std::to_string(held) +
+              "; a restart may keep the transient or end it at or after " + std::to_string(done));
 }
 
 }  // namespace core

@@ -22,4 +22,12 @@ struct RunControl {
   std::string checkpoint_dir() const { return output + "/checkpoints"; }
 };
 
+// A restart may extend a run (more averaged units) or move its transient later. The averaging window
+// restored from a checkpoint written after `done` units (cycles or steps) holds `held` units, the last
+// ones before `done`. With the restart's transient, the window must hold max(0, done - transient):
+// returns false if it does (keep it), true if the restarted window starts after `done` (discard what was
+// restored: the new transient ends later), and throws core::Error naming -<option> otherwise (the new
+// window would need samples the checkpoint does not hold). Called before anything is written.
+bool restart_discards_window(long long done, long long held, long long transient, const char* option);
+
 }  // namespace core

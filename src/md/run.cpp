@@ -144,12 +144,17 @@ RunResult run(MPI_Comm comm, const core::Config& cfg) {
     cycle = f.attr_int("/checkpoint", "cycle");
     base_count = counters_from(f.read_all<double>("/run/counters"));
     base_tally = tally_from(f.read_all<double>("/run/tally"));
-    profiles.unpack(f.read_all<double>("/run/profiles"));
     auto w = win.all();
     for (std::size_t k = 0; k < w.size(); ++k) {
       const std::string ds = std::string("/run/window_") + window_names[k];
       if (f.exists(ds)) *w[k] = f.read_all<double>(ds);
     }
+    // A restart that ends the transient later starts the window (and the profiles) afresh.
+    if (core::restart_discards_window(cycle, static_cast<long long>(win.psi2.size()), scene.transient_cycles,
+                                      "transient_cycles"))
+      for (auto* v : w) v->clear();
+    else
+      profiles.unpack(f.read_all<double>("/run/profiles"));
     const auto samples = static_cast<std::uint64_t>(f.attr_int("/checkpoint", "samples"));
     f.close();
     engine.restore(rec);

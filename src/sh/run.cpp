@@ -111,6 +111,10 @@ RunResult run(MPI_Comm comm, const core::Config& cfg, const std::function<void(s
       win_psi2 = f.read_all<double>("/state/window_psi2");
       win_pmax = f.read_all<double>("/state/window_pmax");
     }
+    // A restart that ends the transient later starts the averaging window afresh.
+    if (core::restart_discards_window(info.counter, static_cast<long long>(win_psi2.size()), set.transient_steps,
+                                      "sh_transient_steps"))
+      win_psi2.clear(), win_pmax.clear();
     const auto samples = std::uint64_t(f.attr_int("/checkpoint", "samples"));
     f.close();
     series_box.emplace(io::Series::reopen(comm, rc.results_path(), samples, "sh", cfg));

@@ -126,6 +126,31 @@ TEST(Run, RestartEqualsUnbrokenRunBitForBit) {
   EXPECT_TRUE(same_bits(ua, uc)) << "2-rank run and its 1-rank restart differ";
 }
 
+TEST(Run, RestartWithALaterTransientAveragesOnlyTheNewWindow) {
+  // Regression: extending a finished run by restarting it with a longer transient kept the old window's
+  // averages and profile sums, so the summary mixed both windows. 2 + 1 cycles, then a restart with 4 + 2:
+  // the summary averages the samples of cycles 5 and 6 only. (Not bit-identical to an unbroken 4 + 2 run:
+  // the profile phases of averaged cycles are landing points of the step, so cycle 3 stepped differently.)
+  const std::string dir = testsupport::scratch_dir("continuum_extend");
+  Opts a = base(dir + "/run");
+  a.push_back({"-transient_cycles", "2"});
+  a.push_back({"-average_cycles", "1"});
+  EXPECT_EQ(run(PETSC_COMM_WORLD, a).samples_averaged, 1);
+  Opts b = base(dir + "/run");
+  b.push_back({"-transient_cycles", "4"});
+  b.push_back({"-average_cycles", "2"});
+  b.push_back({"-restart", "latest"});
+  const auto s = run(PETSC_COMM_WORLD, b);
+  EXPECT_EQ(s.cycles, 6);
+  EXPECT_EQ(s.samples_averaged, 2);
+  const auto psi2 = read_column(PETSC_COMM_WORLD, dir + "/run/results.h5", "psi2");
+  ASSERT_EQ(psi2.size(), 6u);
+  // The driver's running sum over the window, in the same order: exact.
+  EXPECT_EQ(s.psi2_mean, (0.0 + psi2[4] + psi2[5]) / 2.0);
+  io::H5File f = io::H5File::open(PETSC_COMM_WORLD, dir + "/run/results.h5", io::Mode::read);
+  EXPECT_EQ(f.attr_int("/profiles", "cycles"), 2);
+}
+
 TEST(Run, BadOptionsAreRejectedBeforeAnythingIsWritten) {
   const std::string dir = testsupport::scratch_dir("continuum_options");
   auto expect_error = [&](Opts extra, const std::string& name) {

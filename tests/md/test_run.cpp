@@ -117,6 +117,46 @@ TEST(MdRun, RestartEqualsUnbrokenRunBitForBit) {
   EXPECT_EQ(fa.read_all<double>("/fields/zcm/000000008"), fb.read_all<double>("/fields/zcm/000000008"));
 }
 
+TEST(MdRun, RestartWithALaterTransientAveragesOnlyTheNewWindow) {
+  // Regression: extending a finished run by restarting it with a longer transient (e.g. an onset scan's
+  // 120 + 100 cycles taken on to the paper's 400 + 100) kept the old window's samples and profiles, so
+  // the summary averaged both windows. 2 + 1 cycles, then a restart with 4 + 4: the unbroken 4 + 4 run's
+  // averages and profiles, bit for bit.
+  const std::string dir = testsupport::scratch_dir("md_extend");
+  const md::RunResult a = md::run(MPI_COMM_WORLD, make_config(small(dir + "/a")));
+  auto first = small(dir + "/b");
+  first.push_back({"transient_cycles", "2"});
+  first.push_back({"average_cycles", "1"});
+  ASSERT_TRUE(md::run(MPI_COMM_WORLD, make_config(first)).completed);
+  auto second = small(dir + "/b");
+  second.push_back({"restart", "latest"});
+  const md::RunResult b = md::run(MPI_COMM_WORLD, make_config(second));
+  ASSERT_TRUE(b.completed);
+  expect_same(a.final_state, b.final_state);
+  EXPECT_EQ(a.psi2_mean, b.psi2_mean);
+  EXPECT_EQ(a.psi2_sem, b.psi2_sem);
+  EXPECT_EQ(a.pmax_mean, b.pmax_mean);
+  io::H5File fa = io::H5File::open(MPI_COMM_SELF, dir + "/a/results.h5", io::Mode::read);
+  io::H5File fb = io::H5File::open(MPI_COMM_SELF, dir + "/b/results.h5", io::Mode::read);
+  EXPECT_EQ(fa.read_all<double>("/profiles/density"), fb.read_all<double>("/profiles/density"));
+  EXPECT_EQ(fa.attr_double("/summary", "layer_height_mean"), fb.attr_double("/summary", "layer_height_mean"));
+  fa.close();
+  fb.close();
+  // A transient that ends inside the checkpoint's window would need samples it did not keep: an error
+  // naming the option, before anything is written.
+  auto bad = small(dir + "/b");
+  bad.push_back({"restart", "latest"});
+  bad.push_back({"transient_cycles", "6"});
+  const auto rows = column(dir + "/b/results.h5", "psi2").size();
+  try {
+    md::run(MPI_COMM_WORLD, make_config(bad));
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("-transient_cycles"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(column(dir + "/b/results.h5", "psi2").size(), rows);
+}
+
 TEST(MdRun, SigtermCheckpointsStopsAndResumesExactly) {
   // SIGTERM (here the test hook that sets the handler's flag) makes the run write a checkpoint after the
   // current cycle and stop; -restart latest then finishes it with the unbroken run's final state.

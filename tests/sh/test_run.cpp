@@ -96,6 +96,47 @@ TEST(ShRun, RestartEqualsUnbrokenRunBitForBit) {
   }
 }
 
+TEST(ShRun, RestartWithALaterTransientAveragesOnlyTheNewWindow) {
+  // Regression: extending a finished run by restarting it with a longer transient kept the samples of the
+  // old averaging window, so the summary mixed both windows. 150 steps (100 + 50 averaged), then a
+  // restart with the full run's 300 + 200: the same summary as the unbroken run, bit for bit (the series
+  // rows differ: every step after the transient in force when it was written is a row).
+  const std::string dir = testsupport::scratch_dir("sh_extend");
+  const auto r = sh::run(MPI_COMM_WORLD, config(dir + "/full"));
+  EXPECT_TRUE(r.completed);
+  auto first = config(dir + "/extended");
+  first.set("sh_transient_steps", "100");
+  first.set("sh_average_steps", "50");
+  EXPECT_EQ(sh::run(MPI_COMM_WORLD, first).window_samples, 50);
+  auto second = config(dir + "/extended");
+  second.set("restart", "latest");
+  const auto r2 = sh::run(MPI_COMM_WORLD, second);
+  EXPECT_EQ(r2.window_samples, 200);
+  auto summary = [](const std::string& path) {
+    io::H5File f = io::H5File::open(MPI_COMM_WORLD, path, io::Mode::read);
+    std::vector<std::pair<std::string, double>> v;
+    for (const auto& name : f.attr_names("/summary"))
+      if (name != "line" && name != "wall_seconds" && name != "steps_per_second")
+        v.emplace_back(name, f.attr_double("/summary", name));
+    return v;
+  };
+  const auto want = summary(dir + "/full/results.h5");
+  EXPECT_EQ(want, summary(dir + "/extended/results.h5"));
+  // A transient ending inside the checkpoint's window would need samples it did not keep: an error
+  // naming the option, and the results file untouched.
+  auto bad = config(dir + "/extended");
+  bad.set("restart", "latest");
+  bad.set("sh_transient_steps", "450");
+  bad.set("sh_average_steps", "100");
+  try {
+    sh::run(MPI_COMM_WORLD, bad);
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("-sh_transient_steps"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(want, summary(dir + "/extended/results.h5"));
+}
+
 TEST(ShRun, RestartOnAnotherRankCountAndOneRankEqualsAll) {
   if (testsupport::size() < 2) GTEST_SKIP() << "needs 2 ranks";
   const std::string dir = testsupport::scratch_dir("sh_xrank");
