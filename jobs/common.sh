@@ -19,12 +19,23 @@ fi
 SCENE_OPT=()
 [ -n "${SCENE:-}" ] && SCENE_OPT=(-options_file_yaml "$SCENE")
 mkdir -p "$OUTDIR"
-# Resumable scans (one run directory per value): run_finished DIR is true once DIR/results.h5 has its
-# summary; resume_from DIR sets RESTART to resume DIR from its newest checkpoint (empty without one).
+# Resumable scans (one run directory per value): run_finished DIR [SAMPLES [CYCLES]] is true once
+# DIR/results.h5 has its summary, averaged over SAMPLES samples and (where the summary says) run for
+# CYCLES cycles, if given; a finished run of another length is not finished: resume_from then extends it
+# from its last checkpoint (a later transient starts its averaging window afresh, docs/io.md).
+# resume_from DIR sets RESTART to resume DIR from its newest checkpoint (empty without one).
 run_finished() {
   [ -f "$1/results.h5" ] &&
-    "$SHAKER_PYTHON" -c "import h5py,sys; sys.exit(0 if 'summary' in h5py.File(sys.argv[1],'r') else 1)" \
-      "$1/results.h5" 2>/dev/null
+    "$SHAKER_PYTHON" - "$1/results.h5" "${2:-}" "${3:-}" 2>/dev/null <<'PY'
+import sys, h5py
+f = h5py.File(sys.argv[1], "r")
+if "summary" not in f:
+    sys.exit(1)
+s = f["summary"].attrs
+for key, want in (("samples", sys.argv[2]), ("cycles", sys.argv[3])):
+    if want and key in s and int(round(float(s[key]))) != int(want):
+        sys.exit(1)
+PY
 }
 resume_from() {
   RESTART=()

@@ -2,7 +2,8 @@
 # MD onset scan (seed paper Figs. 4-6; docs/md.md "Onset scan"): one shaker-md run per Gamma on the
 # 42 x 42 box at f* = 0.4174 (scenes/paper-42-onset.yaml, 1 sigma bins as the SH fit needs), each
 # resumable (re-running the script continues unfinished runs from their newest checkpoint and skips
-# finished ones), then shaker-fit fits the Swift-Hohenberg model to the curves (F, Gamma_c^MF, Gamma_c^LR).
+# finished ones; a longer CYCLES extends finished runs from their last checkpoint), then shaker-fit
+# fits the Swift-Hohenberg model to the curves (F, Gamma_c^MF, Gamma_c^LR).
 #
 #   GAMMAS="1.7 1.8 1.9 2.0 2.1 2.2 2.3" CYCLES="400 100" OUTDIR=runs/md-onset jobs/md-onset.sh
 #   FIT=0 skips the fit; FIT_OPTS passes options to shaker-fit (e.g. "-fit_noise_count 7").
@@ -19,7 +20,7 @@ read -r TRANSIENT AVERAGE <<<"${CYCLES:-400 100}"
 for g in $GAMMAS; do
   dir="$OUTDIR/gamma-$g"
   mkdir -p "$dir"
-  if run_finished "$dir"; then continue; fi
+  if run_finished "$dir" "$AVERAGE" $((TRANSIENT + AVERAGE)); then continue; fi
   resume_from "$dir"
   echo "md onset: Gamma = $g -> $dir"
   "${LAUNCH[@]}" "$EXE" "${SCENE_OPT[@]}" -gamma "$g" -transient_cycles "$TRANSIENT" -average_cycles "$AVERAGE" \
