@@ -20,9 +20,9 @@ SCENE_OPT=()
 [ -n "${SCENE:-}" ] && SCENE_OPT=(-options_file_yaml "$SCENE")
 mkdir -p "$OUTDIR"
 # Resumable scans (one run directory per value): run_finished DIR [SAMPLES [CYCLES]] is true once
-# DIR/results.h5 has its summary, averaged over SAMPLES samples and (where the summary says) run for
-# CYCLES cycles, if given; a finished run of another length is not finished: resume_from then extends it
-# from its last checkpoint (a later transient starts its averaging window afresh, docs/io.md).
+# DIR/results.h5 has its summary, averaged over at least SAMPLES samples and (where the summary says)
+# run for at least CYCLES cycles, if given; a shorter finished run is not finished: resume_from then
+# extends it from its last checkpoint (a later transient starts its averaging window afresh, docs/io.md).
 # resume_from DIR sets RESTART to resume DIR from its newest checkpoint (empty without one).
 run_finished() {
   [ -f "$1/results.h5" ] &&
@@ -33,7 +33,7 @@ if "summary" not in f:
     sys.exit(1)
 s = f["summary"].attrs
 for key, want in (("samples", sys.argv[2]), ("cycles", sys.argv[3])):
-    if want and key in s and int(round(float(s[key]))) != int(want):
+    if want and key in s and int(round(float(s[key]))) < int(want):
         sys.exit(1)
 PY
 }

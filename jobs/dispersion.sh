@@ -21,7 +21,7 @@ read -r TRANSIENT AVERAGE <<<"${CYCLES:-400 100}"
 for fs in $FSTARS; do
   dir="$OUTDIR/fstar-$fs"
   mkdir -p "$dir"
-  if run_finished "$dir"; then continue; fi
+  if run_finished "$dir" "$AVERAGE" $((TRANSIENT + AVERAGE)); then continue; fi
   resume_from "$dir"
   echo "dispersion ($MODEL): f* = $fs -> $dir"
   "${LAUNCH[@]}" "$EXE" "${SCENE_OPT[@]}" -fstar "$fs" -transient_cycles "$TRANSIENT" -average_cycles "$AVERAGE" \
