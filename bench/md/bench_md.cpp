@@ -6,12 +6,12 @@
 // Method: one state is warmed up (the loose packing falls onto the plate and settles), then copied into
 // engines that differ only in a speed option -- the priority structure (tournament tree, calendar
 // queue) and the deferred plate search (on, off) -- which give bit-identical trajectories and so do
-// exactly the same work; "noride" turns riding off (-md_freeze_speed 0: slightly different
-// trajectories, the cost of riding's contact searches). Variants are run interleaved, `repeats` times,
-// `cycles` plate cycles each; medians are reported, and ratios against the default (tree, bound on)
-// measured in the same run.
+// exactly the same work ("nohints": without the prediction's prefetch hints, likewise); "noride" turns riding off
+// (-md_freeze_speed 0: slightly different trajectories, the cost of riding's contact searches). Variants are run
+// interleaved, `repeats` times, `cycles` plate cycles each; medians are reported, and ratios against the default (tree,
+// bound on) measured in the same run.
 //
-//   bench_md [L=42] [warmup_cycles=10] [cycles=3] [repeats=3] [variants=tree,calendar,nobound,noride]
+//   bench_md [L=42] [warmup_cycles=10] [cycles=3] [repeats=3] [variants=tree,calendar,nobound,noride,nohints]
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -56,6 +56,7 @@ struct Variant {
   md::QueueKind queue;
   bool bound;
   double v_freeze = 1e-2;  // riding (shaker-md's default); "noride" turns it off (not the same trajectories)
+  bool hints = true;       // "nohints": without the engine's prefetch hints for a prediction's own records
 };
 
 }  // namespace
@@ -108,6 +109,7 @@ int main(int argc, char** argv) {
     if (v == "calendar") variants.push_back({v, md::QueueKind::calendar, true});
     if (v == "nobound") variants.push_back({v, md::QueueKind::tournament, false});
     if (v == "noride") variants.push_back({v, md::QueueKind::tournament, true, 0.0});
+    if (v == "nohints") variants.push_back({v, md::QueueKind::tournament, true, 1e-2, false});
   }
   std::vector<std::vector<double>> sec(variants.size());
   md::EventCounters per_cycle;
@@ -118,6 +120,7 @@ int main(int argc, char** argv) {
       cv.queue = variants[v].queue;
       cv.plate_bound = variants[v].bound;
       cv.v_freeze = variants[v].v_freeze;
+      cv.prefetch_hints = variants[v].hints;
       md::Engine e(cv);
       e.restore(state);
       e.reorder();

@@ -341,12 +341,17 @@ std::uint64_t Engine::tie_key(int i, const Event& e) const {
 
 void Engine::predict(int i) {
   const Particle& p = m_p[i];
-  Event best;
-  best.time = m_wall[i].time;
-  best.type = m_wall[i].type;
+  // The particle's own wall prediction and id are read after the neighbour gathering (pass 1 below):
+  // at 126^2 they are cache misses, which now overlap with it.
+  const bool hints = m_cfg.prefetch_hints;
+  if (hints) {
+    __builtin_prefetch(&m_wall[i]);
+    __builtin_prefetch(&m_id[i]);
+    __builtin_prefetch(&m_event[i], 1);
+    m_queue.prefetch(i);
+  }
   std::uint8_t dir = 0;
   const double tx = crossing(i, dir);
-  if (tx < best.time) best = Event{tx, -1, 0, EventType::cross, dir};
 
   const int nx = m_grid.nx(), ny = m_grid.ny(), nz = m_grid.nz();
   const bool pz = m_grid.periodic_z();
@@ -392,6 +397,10 @@ void Engine::predict(int i) {
       }
     }
   }
+  Event best;
+  best.time = m_wall[i].time;
+  best.type = m_wall[i].type;
+  if (tx < best.time) best = Event{tx, -1, 0, EventType::cross, dir};
   // Pass 2: pair times.
   for (int k = 0; k < nn; ++k) {
     const int sx = nb[k].sx, sy = nb[k].sy, sz = nb[k].sz;
@@ -413,6 +422,11 @@ void Engine::predict(int i) {
           best.time = t;
           best.type = EventType::pair;
           best_j = j;
+          // The partner's collision count and id are read once the scan is done (misses at 126^2).
+          if (hints) {
+            __builtin_prefetch(&m_count[j]);
+            __builtin_prefetch(&m_id[j]);
+          }
         } else if (t == best.time && t != never) {
           const Event cand{t, j, 0, EventType::pair, 0};
           Event cur = best;

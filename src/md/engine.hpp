@@ -87,6 +87,9 @@ struct EngineConfig {
   bool validate = false;  // debug: check each event (time order, overlaps, plate) and throw on failure
   QueueKind queue = QueueKind::tournament;  // global priority structure (speed only)
   bool plate_bound = true;  // defer exact plate searches behind a lower bound (speed only; benchmarks turn it off)
+  // Prefetch hints in a prediction for the particle's own records (wall prediction, id, event, queue
+  // path) and the best partner's count and id (speed only; benchmarks turn it off).
+  bool prefetch_hints = true;
 };
 
 // plate_bound: a guaranteed lower bound of the plate contact time; when it is a particle's earliest

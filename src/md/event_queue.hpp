@@ -26,6 +26,9 @@ class EventQueue {
     else
       m_cal.update(i, t, tie);
   }
+  void prefetch(int i) const {
+    if (m_kind == QueueKind::tournament) m_tree.prefetch(i);
+  }
   int top() { return m_kind == QueueKind::tournament ? m_tree.top() : m_cal.top(); }
   QueueKind kind() const { return m_kind; }
   std::size_t memory_bytes() const {

@@ -38,6 +38,14 @@ class TournamentTree {
     }
   }
 
+  // Hint that update(i) follows soon: fetches the bottom levels of leaf i's path (the levels that do not
+  // stay in cache for large N) and its tie key.
+  void prefetch(int i) const {
+    std::size_t k = static_cast<std::size_t>(m_leaves) + static_cast<std::size_t>(i);
+    __builtin_prefetch(&m_tie[i], 1);
+    for (int level = 0; level < 4 && k > 1; ++level, k >>= 1) __builtin_prefetch(&m_node[k ^ 1]);
+  }
+
   int top() const { return m_node[1].index; }
   double top_time() const { return m_node[1].time; }
   int size() const { return m_n; }
