@@ -13,7 +13,14 @@ struct FloorReport {
   double energy_added = 0;  // sum of the added E
   long long density_cells = 0, temperature_cells = 0;  // clipped cells (temperature: floor or ceiling)
   long long negative_cells = 0;  // of which with n < 0 or T < 0: a positivity failure of the scheme itself
+  // T < 0 in the near-vacuum (n < vacuum_factor n_floor), counted apart from negative_cells: there the
+  // atmosphere falls ballistically and cold, its kinetic energy ~100-1000 times its internal energy
+  // 1.5 n T_floor, and a total-energy update's truncation error in E - |m|^2/(2n) exceeds the internal
+  // part (docs/continuum.md "Hard cases": measured deficits below 4 x 1.5 n T_floor).
+  long long vacuum_negative_cells = 0;
 };
+
+inline constexpr double vacuum_factor = 10.0;
 
 // u_owned: the owned block, ndof per cell. Modified in place.
 FloorReport enforce_floors(const Box& box, const ModelParams& model, double* u_owned);

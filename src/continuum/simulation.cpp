@@ -97,6 +97,8 @@ RunSummary Simulation::run() {
     fr.density_cells = f.attr_int("/checkpoint", "floor_density_cells");
     fr.temperature_cells = f.attr_int("/checkpoint", "floor_temperature_cells");
     fr.negative_cells = f.attr_int("/checkpoint", "negative_cells");
+    if (f.has_attr("/checkpoint", "vacuum_negative_cells"))  // written since 2026-12-13
+      fr.vacuum_negative_cells = f.attr_int("/checkpoint", "vacuum_negative_cells");
     solver.set_floors_local(rank == 0 ? fr : FloorReport{});
     const auto av = f.read_all<double>("/averages");
     std::copy(av.begin(), av.end(), avg.data());
@@ -156,6 +158,7 @@ RunSummary Simulation::run() {
       f.set_attr("/checkpoint", "floor_density_cells", fr.density_cells);
       f.set_attr("/checkpoint", "floor_temperature_cells", fr.temperature_cells);
       f.set_attr("/checkpoint", "negative_cells", fr.negative_cells);
+      f.set_attr("/checkpoint", "vacuum_negative_cells", fr.vacuum_negative_cells);
       f.write_all<double>("/averages", std::span<const double>(avg.data(), Averages::size), {Averages::size});
       f.write_all<std::uint64_t>("/policy_counts", std::span<const std::uint64_t>(counts), {counts.size()});
       f.create_group("/profile_sums");
@@ -253,7 +256,8 @@ RunSummary Simulation::run() {
                         {"nu_max", nu_max},
                         {"mass_drift", (tot.mass - mass0) / mass0},
                         {"floor_mass", fr.mass_added / mass0},
-                        {"negative_cells", double(fr.negative_cells)}});
+                        {"negative_cells", double(fr.negative_cells)},
+                        {"vacuum_negative_cells", double(fr.vacuum_negative_cells)}});
         if (m_run.zcm_every > 0 && static_cast<long long>(std::floor(label + 1e-9)) % m_run.zcm_every == 0) {
           const std::size_t rows = rank == 0 ? z.data.size() : 0;
           const std::string ds = series->write_field("zcm", std::uint64_t(std::floor(label + 1e-9)),

@@ -215,19 +215,23 @@ void Solver::add_floor_report(const FloorReport& fr) {
   m_floors.density_cells += fr.density_cells;
   m_floors.temperature_cells += fr.temperature_cells;
   m_floors.negative_cells += fr.negative_cells;
+  m_floors.vacuum_negative_cells += fr.vacuum_negative_cells;
 }
 
 FloorReport Solver::floors_total() const {
   double d[2] = {m_floors.mass_added, m_floors.energy_added}, gd[2];
-  long long c[3] = {m_floors.density_cells, m_floors.temperature_cells, m_floors.negative_cells}, gc[3];
+  long long c[4] = {m_floors.density_cells, m_floors.temperature_cells, m_floors.negative_cells,
+                    m_floors.vacuum_negative_cells},
+            gc[4];
   MPI_Allreduce(d, gd, 2, MPI_DOUBLE, MPI_SUM, m_comm);
-  MPI_Allreduce(c, gc, 3, MPI_LONG_LONG, MPI_SUM, m_comm);
+  MPI_Allreduce(c, gc, 4, MPI_LONG_LONG, MPI_SUM, m_comm);
   FloorReport r;
   r.mass_added = gd[0];
   r.energy_added = gd[1];
   r.density_cells = gc[0];
   r.temperature_cells = gc[1];
   r.negative_cells = gc[2];
+  r.vacuum_negative_cells = gc[3];
   return r;
 }
 

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "continuum/boundary.hpp"
+#include "continuum/positivity.hpp"
 #include "continuum/time_step.hpp"
 #include "core/rng.hpp"
 #include "solver_fixtures.hpp"
@@ -246,4 +247,40 @@ TEST(Kernel, SerialGhostExchangeEqualsDMGlobalToLocal) {
         for (std::size_t i = 0; i < direct.size(); ++i) rdiff += std::memcmp(&direct[i], &via_petsc[i], 8) != 0;
         EXPECT_EQ(rdiff, 0u) << "column " << column << " walls " << walls;
       }
+}
+
+TEST(Floors, ResetCountAndClassifyRawNegatives) {
+  // enforce_floors on four cells: a plain one (untouched), a negative density (reset to the floor at rest,
+  // counted as a positivity failure, its mass deficit reported), a near-vacuum cell at the density floor
+  // falling with T < 0 by a fraction of the floor's internal energy (the cold atmosphere's round-off:
+  // counted apart), and a dense cell with T < 0 (a positivity failure of the scheme).
+  continuum::Box b;
+  b.global = b.size = b.ghost_size = {1, 1, 4};
+  continuum::ModelParams m;
+  const double nf = m.density_floor, Tf = m.temperature_floor;
+  double u[4 * continuum::ndof] = {1.0, 0.0, 0.0, 0.0, 1.5,  // n = 1, T = 1 at rest
+                                   -1e-7, 0.0, 0.0, 0.0, 1e-9,
+                                   nf, 0.0, 0.0, -3.7e-8, 0.0,
+                                   0.5, 0.0, 0.0, 0.2, 0.0};
+  const double kin2 = 0.5 * 3.7e-8 * 3.7e-8 / nf, kin3 = 0.5 * 0.2 * 0.2 / 0.5;
+  u[2 * continuum::ndof + 4] = kin2 - 0.5 * 1.5 * nf * Tf;
+  u[3 * continuum::ndof + 4] = kin3 - 1e-3;
+  const continuum::FloorReport r = continuum::enforce_floors(b, m, u);
+  EXPECT_EQ(r.density_cells, 1);
+  EXPECT_EQ(r.temperature_cells, 2);
+  EXPECT_EQ(r.negative_cells, 2);         // n < 0 in cell 1, T < 0 in the dense cell 3
+  EXPECT_EQ(r.vacuum_negative_cells, 1);  // cell 2
+  EXPECT_DOUBLE_EQ(r.mass_added, nf + 1e-7);
+  EXPECT_EQ(u[0], 1.0);
+  EXPECT_EQ(u[4], 1.5);
+  EXPECT_EQ(u[continuum::ndof], nf);
+  EXPECT_EQ(u[continuum::ndof + 3], 0.0);
+  // Floored temperatures: T = T_floor, the momentum kept. T is a difference E - kinetic of numbers up to
+  // 5e4 times larger than the internal energy: round-off ~ulp(E) / (1.5 n T_f) < 1e-11 relative; 1e-6.
+  for (int c : {2, 3}) {
+    const double* U = u + c * continuum::ndof;
+    const double T = (U[4] - 0.5 * U[3] * U[3] / U[0]) / (1.5 * U[0]);
+    EXPECT_NEAR(T, Tf, 1e-6 * Tf) << c;
+  }
+  EXPECT_EQ(u[2 * continuum::ndof + 3], -3.7e-8);
 }
