@@ -34,6 +34,9 @@ const core::ParamTable& options_table() {
         .real("wall_restitution", 0.7, "1", "restitution e_w of an inelastic wall", Range::closed(0, 1))
         .real("wall_temperature", 1.0, "m g sigma", "temperature of a thermal wall", Range::left_open(0, 1e4))
         .real("density_floor", 1e-6, "1/sigma^3", "density floor n_floor (dilute region)", Range::left_open(0, 0.1))
+        .boolean("floor_conserve", true,
+                 "remove the mass the density floor adds from the cells with n >= 10 n_floor at every cycle's end "
+                 "(n, n u, E scaled by one factor): the layer's mass stays the initial one")
         .real("temperature_floor", 1e-6, "m g sigma", "temperature floor T_floor", Range::left_open(0, 1))
         .real("temperature_max", 50, "m g sigma", "temperature ceiling T_max (clipped after each step); 0: none",
               Range::nonnegative(1e8))
@@ -169,6 +172,7 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   r.initial_temperature = c.real("cont_initial_temperature");
   r.initial_noise = c.real("cont_initial_noise");
   r.profiles = c.boolean("cont_profiles");
+  r.floor_conserve = c.boolean("cont_floor_conserve");
   r.profile_phases = static_cast<int>(c.integer("cont_profile_phases"));
   r.profile_dz = c.real("cont_profile_dz");
   r.profile_height = c.real("cont_profile_height");

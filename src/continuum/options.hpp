@@ -25,6 +25,7 @@ struct RunSettings {
   double initial_noise = 0.01;
   int profile_phases = 8;
   bool profiles = false;
+  bool floor_conserve = true;  // remove the density floor's mass at every cycle's end (Solver::restore_mass)
   double profile_dz = 0.5;
   double profile_height = 40;
   long long zcm_every = 1;          // cycles between z_cm(x, y) fields in the results file (0: none)

@@ -72,6 +72,8 @@ RunSummary Simulation::run() {
   io::Checkpointer ckpt(m_comm, m_rc.checkpoint_dir(), "continuum", m_rc.checkpoint_keep);
   Averages avg;
   double mass0 = 0;
+  long long mass0_count = 0;  // the initial mass in Solver::MassCount units (the target of restore_mass)
+  double floor_removed = 0;   // mass the conservative floor took back from the layer so far
   long long cycle = 0;
   std::optional<io::Series> series;
   Vec nat = solver.create_natural();
@@ -91,6 +93,11 @@ RunSummary Simulation::run() {
     solver.set_time(f.attr_double("/checkpoint", "time"));
     solver.set_steps(f.attr_int("/checkpoint", "steps"));
     mass0 = f.attr_double("/checkpoint", "mass0");
+    // Written since 2026-12-13; an older checkpoint conserves the mass it holds from here on.
+    const bool has_count = f.has_attr("/checkpoint", "mass0_count");
+    mass0_count = has_count ? f.attr_int("/checkpoint", "mass0_count") : solver.mass_count().all;
+    if (f.has_attr("/checkpoint", "floor_mass_removed"))
+      floor_removed = f.attr_double("/checkpoint", "floor_mass_removed");
     FloorReport fr;  // the global totals, kept by rank 0 (the others restart from zero)
     fr.mass_added = f.attr_double("/checkpoint", "floor_mass");
     fr.energy_added = f.attr_double("/checkpoint", "floor_energy");
@@ -136,6 +143,7 @@ RunSummary Simulation::run() {
     solver.set_state([&](int i, int j, int k, double* U) { layer.cell(i, j, k, U); });
     solver.set_time(0.0);
     mass0 = solver.totals().mass;
+    mass0_count = solver.mass_count().all;
     series.emplace(io::Series::create(m_comm, m_rc.results_path(), "continuum", m_cfg));
   }
 
@@ -153,6 +161,8 @@ RunSummary Simulation::run() {
       f.set_attr("/checkpoint", "steps", solver.steps());
       f.set_attr("/checkpoint", "samples", static_cast<long long>(samples));
       f.set_attr("/checkpoint", "mass0", mass0);
+      f.set_attr("/checkpoint", "mass0_count", mass0_count);
+      f.set_attr("/checkpoint", "floor_mass_removed", floor_removed);
       f.set_attr("/checkpoint", "floor_mass", fr.mass_added);
       f.set_attr("/checkpoint", "floor_energy", fr.energy_added);
       f.set_attr("/checkpoint", "floor_density_cells", fr.density_cells);
@@ -222,6 +232,7 @@ RunSummary Simulation::run() {
         if (c.limit != Limit::sample && c.limit != Limit::cycle_end) dt_min = std::min(dt_min, c.dt);
         nu_max = std::max(nu_max, solver.last_rates().nu_max);
       }
+      if ((ev.flags & ev_end) && m_run.floor_conserve) floor_removed += solver.restore_mass(mass0_count);
       const double t = solver.time();
       if (ev.flags & ev_profile) obs.accumulate_profiles(solver, ev.profile_slot, t);
       if (ev.flags & ev_sample) {
@@ -256,6 +267,7 @@ RunSummary Simulation::run() {
                         {"nu_max", nu_max},
                         {"mass_drift", (tot.mass - mass0) / mass0},
                         {"floor_mass", fr.mass_added / mass0},
+                        {"floor_mass_removed", floor_removed / mass0},
                         {"negative_cells", double(fr.negative_cells)},
                         {"vacuum_negative_cells", double(fr.vacuum_negative_cells)}});
         if (m_run.zcm_every > 0 && static_cast<long long>(std::floor(label + 1e-9)) % m_run.zcm_every == 0) {
@@ -314,6 +326,7 @@ RunSummary Simulation::run() {
     series->summary("steps", double(summary.steps));
     const FloorReport fr = solver.floors_total();
     series->summary("floor_mass", fr.mass_added / mass0);
+    series->summary("floor_mass_removed", floor_removed / mass0);
     series->summary("floor_energy", fr.energy_added);
     char line[512];
     std::snprintf(line, sizeof line,

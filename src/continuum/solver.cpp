@@ -1,6 +1,7 @@
 #include "continuum/solver.hpp"
 
 #include <cmath>
+#include <string>
 
 #include "continuum/boundary.hpp"
 #include "core/error.hpp"
@@ -249,6 +250,52 @@ Totals Solver::totals() const {
   for (int d = 0; d < 3; ++d) t.momentum[d] = glob[1 + d] * v;
   t.energy = glob[4] * v;
   return t;
+}
+
+namespace {
+// [1/sigma^3]: the unit of MassCount, per cell. int64 holds sums of n up to 2^27 = 1.3e8 (the paper's
+// 126^2 layer on its grid: ~1e5), and one cell's rounding is 7e-12 (a 42 x 6 column's sum ~1e-10 relative).
+constexpr double mass_quantum = 0x1p-36;
+constexpr double mass_count_max = 0x1p26;
+}
+
+Solver::MassCount Solver::mass_count() const {
+  const double dense_n = vacuum_factor * m_settings.model.density_floor;
+  long long loc[2] = {0, 0};
+  double approx = 0;
+  with_owned([&](const double* u) {
+    for (std::size_t c = 0; c < m_box.owned_cells(); ++c) {
+      const double n = u[ndof * c];
+      approx += std::abs(n);
+      const long long q = std::llround(n / mass_quantum);
+      loc[0] += q;
+      if (n >= dense_n) loc[1] += q;
+    }
+  });
+  double approx_all = 0;
+  MPI_Allreduce(&approx, &approx_all, 1, MPI_DOUBLE, MPI_SUM, m_comm);
+  if (!(approx_all < mass_count_max))
+    throw core::Error("continuum: the layer's sum of n over cells (" + std::to_string(approx_all) +
+                      ") is too large for the exact mass count; run with -cont_floor_conserve false");
+  long long glob[2];
+  MPI_Allreduce(loc, glob, 2, MPI_LONG_LONG, MPI_SUM, m_comm);
+  return MassCount{glob[0], glob[1]};
+}
+
+double Solver::restore_mass(long long target) {
+  const MassCount m = mass_count();
+  if (m.dense <= 0 || m.all == target) return 0.0;
+  const double excess = double(m.all - target), f = 1.0 - excess / double(m.dense);
+  const double dense_n = vacuum_factor * m_settings.model.density_floor;
+  double* u = nullptr;
+  core::check_petsc(VecGetArray(m_u, &u), "VecGetArray");
+  for (std::size_t c = 0; c < m_box.owned_cells(); ++c) {
+    double* U = u + ndof * c;
+    if (U[0] >= dense_n)
+      for (int d = 0; d < ndof; ++d) U[d] *= f;
+  }
+  core::check_petsc(VecRestoreArray(m_u, &u), "VecRestoreArray");
+  return excess * mass_quantum * m_settings.cell_volume();
 }
 
 Vec Solver::create_natural() const {

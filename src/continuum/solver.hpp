@@ -78,7 +78,18 @@ class Solver {
   // F = dU/dt of state U at time t (the function the TS calls).
   void rhs(double t, Vec U, Vec F);
 
-  Totals totals() const;                                         // collective
+  Totals totals() const;  // collective
+  // Mass in exact integer units: sum over cells of llround(n 2^36) (integers add exactly, so the global
+  // sum has the same bits on any rank count), over all cells and over those with n >= vacuum_factor
+  // n_floor. Collective.
+  struct MassCount {
+    long long all = 0, dense = 0;
+  };
+  MassCount mass_count() const;
+  // Scales n, n u and E of the cells with n >= vacuum_factor n_floor by 1 - (all - target) / dense, so that
+  // the mass returns to `target` (a mass_count().all) with u and T unchanged: the mass the density floor
+  // added is taken back from the layer. Collective; returns the mass removed [m].
+  double restore_mass(long long target);
   FloorReport floors_total() const;                              // everything the floors have added so far (collective)
   void set_floors_local(const FloorReport& r) { m_floors = r; }  // restores this rank's running totals
   const FloorReport& floors_local() const { return m_floors; }

@@ -15,7 +15,10 @@ extra options say otherwise, then checks the results file:
     update's truncation error in E - kinetic exceeds 1.5 n T_floor) at most 1e-5 per cell update (the
     largest measured, Gamma = 2.2, f* = 0.4174: 2.4e-6; docs/continuum.md "Hard cases");
   * the smallest physical step stayed above 1e-6, ten times the stated floor;
-  * |mass_drift| < 1e-3 (what the density floor may add over 500 cycles; measured ~1e-4);
+  * |mass_drift| < 1e-9 with the conservative floor (-cont_floor_conserve, the default: the mass the
+    density floor adds is taken back from the layer at every cycle's end, so the drift is the integer
+    mass count's rounding, ~1e-10), < 1e-3 without it (what the floor may add over 500 cycles; measured
+    up to 1.04e-3 at Gamma = 2.2, f* = 0.25); the floor's mass is reported either way;
   * the layer stays on the plate side: 0 < z_cm < 40 sigma at every sample.
 """
 import os
@@ -50,6 +53,9 @@ def main():
     n = len(s["cycle"])
     steps = float(np.sum(s["steps"]))
     vac = float(s["vacuum_negative_cells"][-1]) if "vacuum_negative_cells" in s else 0.0
+    conserve = str(c.get("cont_floor_conserve", b"false")).lower().find("true") >= 0
+    removed = float(s["floor_mass_removed"][-1]) if "floor_mass_removed" in s else 0.0
+    drift_bound = 1e-9 if conserve else 1e-3
     checks = [
         ("cycles completed", n == int(cycles), n),
         ("finite series", all(np.all(np.isfinite(s[k])) for k in ("psi2", "mean", "dt_min", "nu_max", "mass_drift")), ""),
@@ -58,7 +64,8 @@ def main():
         ("raw T < 0 in the near-vacuum <= 1e-5 per cell update", vac <= 1e-5 * steps * cells,
          f"{vac:.0f} ({vac / (steps * cells):.2g} per cell update)"),
         ("dt_min > 1e-6", s["dt_min"].min() > 1e-6, s["dt_min"].min()),
-        ("|mass drift| < 1e-3", abs(s["mass_drift"][-1]) < 1e-3, s["mass_drift"][-1]),
+        (f"|mass drift| < {drift_bound:g}", float(np.abs(s["mass_drift"]).max()) < drift_bound,
+         f"{float(np.abs(s['mass_drift']).max()):.3g} (floor added {s['floor_mass'][-1]:.3g}, removed {removed:.3g})"),
         ("0 < z_cm < 40", bool(np.all((s["mean"] > 0) & (s["mean"] < 40))), (s["mean"].min(), s["mean"].max())),
     ]
     for name, good, value in checks:

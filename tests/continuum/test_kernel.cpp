@@ -258,10 +258,8 @@ TEST(Floors, ResetCountAndClassifyRawNegatives) {
   b.global = b.size = b.ghost_size = {1, 1, 4};
   continuum::ModelParams m;
   const double nf = m.density_floor, Tf = m.temperature_floor;
-  double u[4 * continuum::ndof] = {1.0, 0.0, 0.0, 0.0, 1.5,  // n = 1, T = 1 at rest
-                                   -1e-7, 0.0, 0.0, 0.0, 1e-9,
-                                   nf, 0.0, 0.0, -3.7e-8, 0.0,
-                                   0.5, 0.0, 0.0, 0.2, 0.0};
+  double u[4 * continuum::ndof] = {1.0,   0.0, 0.0, 0.0, 1.5,  // n = 1, T = 1 at rest
+                                   -1e-7, 0.0, 0.0, 0.0, 1e-9, nf, 0.0, 0.0, -3.7e-8, 0.0, 0.5, 0.0, 0.0, 0.2, 0.0};
   const double kin2 = 0.5 * 3.7e-8 * 3.7e-8 / nf, kin3 = 0.5 * 0.2 * 0.2 / 0.5;
   u[2 * continuum::ndof + 4] = kin2 - 0.5 * 1.5 * nf * Tf;
   u[3 * continuum::ndof + 4] = kin3 - 1e-3;

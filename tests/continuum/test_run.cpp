@@ -151,6 +151,31 @@ TEST(Run, RestartWithALaterTransientAveragesOnlyTheNewWindow) {
   EXPECT_EQ(f.attr_int("/profiles", "cycles"), 2);
 }
 
+TEST(Run, ConservativeFloorKeepsTheMassTheFloorAdds) {
+  // The density floor adds mass in the near-vacuum atmosphere; with -cont_floor_conserve (default) it is
+  // taken back from the layer at every cycle's end, so the mass stays the initial one to the integer mass
+  // count's rounding (~7e-12 per cell: < 1e-10 here); without, the drift is the floor's mass.
+  const std::string dir = testsupport::scratch_dir("continuum_floor");
+  auto drift = [&](const char* on) {
+    Opts a = base(dir + "/" + on);
+    a.push_back({"-transient_cycles", "6"});
+    a.push_back({"-average_cycles", "0"});
+    a.push_back({"-fstar", "0.25"});
+    a.push_back({"-cont_floor_conserve", on});
+    run(PETSC_COMM_WORLD, a);
+    const auto d = read_column(PETSC_COMM_WORLD, dir + "/" + on + "/results.h5", "mass_drift");
+    const auto f = read_column(PETSC_COMM_WORLD, dir + "/" + on + "/results.h5", "floor_mass");
+    double dmax = 0;
+    for (double x : d) dmax = std::max(dmax, std::abs(x));
+    return std::pair{dmax, f.back()};
+  };
+  const auto [d_on, f_on] = drift("true");
+  const auto [d_off, f_off] = drift("false");
+  EXPECT_GT(f_on, 1e-7) << "the floor must be active for this test to mean something";
+  EXPECT_LT(d_on, 1e-10);
+  EXPECT_NEAR(d_off, f_off, 1e-3 * f_off);  // without: the drift is what the floor added (to 0.1%)
+}
+
 TEST(Run, BadOptionsAreRejectedBeforeAnythingIsWritten) {
   const std::string dir = testsupport::scratch_dir("continuum_options");
   auto expect_error = [&](Opts extra, const std::string& name) {
