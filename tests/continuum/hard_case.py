@@ -38,10 +38,11 @@ def main():
     cmd = [exe, "-options_file_yaml", SCENE, "-gamma", gamma, "-fstar", fstar, "-transient_cycles", cycles,
            "-average_cycles", "0", "-output", out, "-progress_interval", "60", "-cont_profiles", "false"] + extra
     print(" ".join(cmd), flush=True)
-    p = subprocess.run(cmd)
-    if p.returncode != 0:
-        print("run failed")
-        return 1
+    if not os.environ.get("HARD_CASE_CHECK_ONLY"):  # set: check an existing <outdir> without running
+        p = subprocess.run(cmd)
+        if p.returncode != 0:
+            print("run failed")
+            return 1
     ok = True
     with h5py.File(os.path.join(out, "results.h5"), "r") as f:
         s = {k: f["series/" + k][:] for k in f["series"]}
@@ -50,10 +51,10 @@ def main():
         lateral = c["cont_lateral"].decode() if isinstance(c["cont_lateral"], bytes) else str(c["cont_lateral"])
         if lateral == "resolved":
             cells *= round(float(c["lx"]) / float(c["cont_dx"])) * round(float(c["ly"]) / float(c["cont_dx"]))
+        conserve = "true" in str(c.get("cont_floor_conserve", "false")).lower()
     n = len(s["cycle"])
     steps = float(np.sum(s["steps"]))
     vac = float(s["vacuum_negative_cells"][-1]) if "vacuum_negative_cells" in s else 0.0
-    conserve = str(c.get("cont_floor_conserve", b"false")).lower().find("true") >= 0
     removed = float(s["floor_mass_removed"][-1]) if "floor_mass_removed" in s else 0.0
     drift_bound = 1e-9 if conserve else 1e-3
     checks = [
