@@ -40,7 +40,7 @@ def main():
     print("| Gamma | <psi^2> (1 sigma) | P_max (1 sigma) | <psi^2> (2 sigma) | P_max (2 sigma) | height | coll/particle/cycle | s/cycle |")
     print("|---|---|---|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r[0]:.2f} | {r[1]:.4f} ± {r[2]:.4f} | {r[3]:.3f} ± {r[4]:.3f} | {r[5]:.4f} | {r[6]:.3f} | {r[7]:.3f} | "
+        print(f"| {r[0]:g} | {r[1]:.4f} ± {r[2]:.4f} | {r[3]:.3f} ± {r[4]:.3f} | {r[5]:.4f} | {r[6]:.3f} | {r[7]:.3f} | "
               f"{r[8]:.1f} | {r[9]:.2f} |")
     with open(os.path.join(a.root, "onset.csv"), "w") as f:
         f.write(",".join(COLUMNS) + "\n")
