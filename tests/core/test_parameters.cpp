@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "core/parameters.hpp"
 #include "core/rng.hpp"
+#include "core/run_control.hpp"
 #include "core/scene.hpp"
 
 using core::Config;
@@ -156,4 +157,22 @@ TEST(Philox, DeterministicAndStandardNormal) {
   EXPECT_NEAR(s1 / m, 0.0, 8e-3);
   EXPECT_NEAR(s2 / m, 1.0, 1.1e-2);
   EXPECT_NEAR((s4 / m) / ((s2 / m) * (s2 / m)), 3.0, 0.08);
+}
+
+TEST(RunControl, RestartKeepsOrDropsTheAveragingWindow) {
+  // Checkpoint after 220 cycles of a 120 + 100 run: the window holds the last 100.
+  EXPECT_FALSE(core::restart_discards_window(220, 100, 120, "transient_cycles"));  // same transient: keep
+  EXPECT_TRUE(core::restart_discards_window(220, 100, 400, "transient_cycles"));   // ends later: drop
+  EXPECT_TRUE(core::restart_discards_window(220, 100, 220, "transient_cycles"));   // ends at the checkpoint
+  EXPECT_FALSE(core::restart_discards_window(50, 0, 120, "transient_cycles"));     // nothing averaged yet
+  // A transient ending inside the window (or before it) needs samples the checkpoint does not hold.
+  for (long long t : {150LL, 100LL, 0LL}) {
+    try {
+      core::restart_discards_window(220, 100, t, "transient_cycles");
+      ADD_FAILURE() << "no error for transient " << t;
+    } catch (const core::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("-transient_cycles"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(core::restart_discards_window(50, 0, 10, "transient_cycles"), core::Error);  // 40 wanted, 0 held
 }
