@@ -253,8 +253,9 @@ Totals Solver::totals() const {
 }
 
 namespace {
-// [1/sigma^3]: the unit of MassCount, per cell. int64 holds sums of n up to 2^27 = 1.3e8 (the paper's
-// 126^2 layer on its grid: ~1e5), and one cell's rounding is 7e-12 (a 42 x 6 column's sum ~1e-10 relative).
+// [1/sigma^3]: the unit of MassCount, per cell. int64 holds sums of n over cells up to 2^27 = 1.3e8,
+// guarded at 2^26 (the paper's 126^2 layer on its default grid: ~1e5); one cell's rounding is at most
+// 7e-12, which leaves the 1 x 1 x 320 column's mass ~1e-10 relative off its target.
 constexpr double mass_quantum = 0x1p-36;
 constexpr double mass_count_max = 0x1p26;
 }
