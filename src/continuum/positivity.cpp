@@ -22,7 +22,7 @@ FloorReport enforce_floors(const Box& b, const ModelParams& m, double* u) {
     }
     const double kin = 0.5 * (U[1] * U[1] + U[2] * U[2] + U[3] * U[3]) / U[0];
     const double e_min = kin + 1.5 * U[0] * m.temperature_floor;
-    if (!(U[4] >= kin)) ++(U[0] < vacuum_factor * m.density_floor ? r.vacuum_negative_cells : r.negative_cells);
+    if (!(U[4] >= kin)) ++(U[0] < vacuum_density(m) ? r.vacuum_negative_cells : r.negative_cells);
     if (!(U[4] >= e_min)) {
       r.energy_added += e_min - U[4];
       ++r.temperature_cells;

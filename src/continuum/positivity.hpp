@@ -21,6 +21,10 @@ struct FloorReport {
 };
 
 inline constexpr double vacuum_factor = 10.0;
+// Below this density a cell is near-vacuum atmosphere (the raw-negative split, the conservative floor).
+inline double vacuum_density(const ModelParams& m) {
+  return vacuum_factor * m.density_floor;
+}
 
 // u_owned: the owned block, ndof per cell. Modified in place.
 FloorReport enforce_floors(const Box& box, const ModelParams& model, double* u_owned);

@@ -258,10 +258,10 @@ namespace {
 // 7e-12, which leaves the 1 x 1 x 320 column's mass ~1e-10 relative off its target.
 constexpr double mass_quantum = 0x1p-36;
 constexpr double mass_count_max = 0x1p26;
-}
+}  // namespace
 
 Solver::MassCount Solver::mass_count() const {
-  const double dense_n = vacuum_factor * m_settings.model.density_floor;
+  const double dense_n = vacuum_density(m_settings.model);
   long long loc[2] = {0, 0};
   double approx = 0;
   with_owned([&](const double* u) {
@@ -287,7 +287,7 @@ double Solver::restore_mass(long long target) {
   const MassCount m = mass_count();
   if (m.dense <= 0 || m.all == target) return 0.0;
   const double excess = double(m.all - target), f = 1.0 - excess / double(m.dense);
-  const double dense_n = vacuum_factor * m_settings.model.density_floor;
+  const double dense_n = vacuum_density(m_settings.model);
   double* u = nullptr;
   core::check_petsc(VecGetArray(m_u, &u), "VecGetArray");
   for (std::size_t c = 0; c < m_box.owned_cells(); ++c) {
