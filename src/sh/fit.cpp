@@ -30,6 +30,38 @@ void Curve::sort() {
   apply(pmax_sem);
 }
 
+Curve merge_repeats(const Curve& in) {
+  Curve c = in;
+  c.sort();
+  Curve out;
+  const auto sem_or_zero = [](const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : 0.0; };
+  for (std::size_t i = 0; i < c.x.size();) {
+    std::size_t j = i + 1;
+    while (j < c.x.size() && std::abs(c.x[j] - c.x[i]) <= 1e-9 * std::max(1.0, std::abs(c.x[i]))) ++j;
+    const double k = static_cast<double>(j - i);
+    const auto merged = [&](const std::vector<double>& v, const std::vector<double>& sem, double& mean, double& err) {
+      double sum = 0, own = 0;
+      for (std::size_t r = i; r < j; ++r) sum += v[r], own += sem_or_zero(sem, r) * sem_or_zero(sem, r);
+      mean = sum / k;
+      err = std::sqrt(own) / k;
+      if (j - i >= 2) {
+        double ss = 0;
+        for (std::size_t r = i; r < j; ++r) ss += (v[r] - mean) * (v[r] - mean);
+        err = std::max(err, std::sqrt(ss / (k - 1)) / std::sqrt(k));
+      }
+    };
+    double m, e;
+    out.x.push_back(c.x[i]);
+    merged(c.psi2, c.psi2_sem, m, e);
+    out.psi2.push_back(m), out.psi2_sem.push_back(e);
+    merged(c.pmax, c.pmax_sem, m, e);
+    out.pmax.push_back(m), out.pmax_sem.push_back(e);
+    out.repeats.push_back(static_cast<int>(j - i));
+    i = j;
+  }
+  return out;
+}
+
 Logistic fit_logistic(const std::vector<double>& x, const std::vector<double>& y) {
   const std::size_t n = x.size();
   if (n < 4) throw core::Error("steepest rise: need at least 4 points, got " + std::to_string(n));

@@ -23,8 +23,17 @@ namespace sh {
 struct Curve {
   std::vector<double> x;  // eps (SH) or Gamma (measured)
   std::vector<double> psi2, psi2_sem, pmax, pmax_sem;
-  void sort();  // by x
+  void sort();               // by x
+  std::vector<int> repeats;  // runs merged into each point (merge_repeats); empty: one each
 };
+
+// Points at the same x (runs with different seeds, e.g. from several scan directories) merged into
+// one, sorted by x: the mean of psi2 and of pmax, and as standard error the larger of the one
+// propagated from the runs' own errors (sqrt(sum sem_i^2) / k) and the one from their scatter
+// (sample standard deviation / sqrt k; k >= 2). The runs' own errors come from correlated per-cycle
+// samples and are lower bounds near onset, where the seed-to-seed scatter is the honest measure.
+// x values within 1e-9 (relative) are the same.
+Curve merge_repeats(const Curve& c);
 
 struct Logistic {
   double x0 = 0, width = 0, low = 0, high = 0, rss = 0;

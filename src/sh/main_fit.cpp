@@ -9,10 +9,14 @@
 // the data, the result), <output>/fit.csv (R^2(F)), one summary line.
 //
 // Sample runs:
-//   mpiexec -n 2 shaker-fit -fit_data runs/md-onset/curves.csv -output runs/fit   (CSV:
-//   gamma,psi2,pmax[,psi2_sem,pmax_sem]) mpiexec -n 2 shaker-fit -fit_data runs/md-onset -output runs/fit     (a
-//   directory of MD results.h5 files) shaker-fit -fit_data curves.csv -fit_sh_sweep runs/sh-sweep/sweep.csv -output
-//   runs/fit tools/sh_fit_plot.py runs/fit       (the R^2(F) curve, Fig. 6, and the fitted curves, Fig. 5)
+//   mpiexec -n 2 shaker-fit -fit_data runs/md-onset/curves.csv -output runs/fit
+//     (CSV columns gamma, psi2, pmax[, psi2_sem, pmax_sem])
+//   mpiexec -n 2 shaker-fit -fit_data runs/md-onset -output runs/fit
+//     (a scan directory: */results.h5 with a summary)
+//   mpiexec -n 2 shaker-fit -fit_data runs/md-onset,runs/md-onset-seed2 -output runs/fit
+//     (several scans; runs at the same Gamma averaged)
+//   shaker-fit -fit_data curves.csv -fit_sh_sweep runs/sh-sweep/sweep.csv -output runs/fit
+//   tools/sh_fit_plot.py runs/fit   (the R^2(F) curve, Fig. 6, and the fitted curves, Fig. 5)
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -40,7 +44,9 @@ using core::Range;
 const core::ParamTable& fit_table() {
   static const core::ParamTable t = [] {
     core::ParamTable p("SH fit of measured <psi^2>(Gamma), P_max(Gamma) curves", "fit_");
-    p.text("data", "", "measured curves: a CSV (gamma, psi2, pmax[, psi2_sem, pmax_sem]) or a directory of results.h5")
+    p.text("data", "",
+           "measured curves: CSVs (gamma, psi2, pmax[, psi2_sem, pmax_sem]) or directories of results.h5, "
+           "comma-separated; runs at the same Gamma (other seeds) are averaged")
         .text("sh_sweep", "",
               "SH sweep CSV of tools/sh_sweep.py (columns eps, noise, psi2_mean, ...); empty: run SH here")
         .real("noise_min", 3e-3, "1", "smallest F of the grid", Range::positive())
@@ -85,8 +91,7 @@ std::map<std::string, std::vector<double>> read_csv(const std::string& path) {
   return cols;
 }
 
-sh::Curve read_data(MPI_Comm comm, const std::string& path) {
-  sh::Curve d;
+void append_data(MPI_Comm comm, const std::string& path, sh::Curve& d) {
   namespace fs = std::filesystem;
   if (fs::is_directory(path)) {
     std::vector<std::string> files;
@@ -102,18 +107,43 @@ sh::Curve read_data(MPI_Comm comm, const std::string& path) {
       d.pmax.push_back(h.attr_double("/summary", "pmax_mean"));
       d.pmax_sem.push_back(h.has_attr("/summary", "pmax_sem") ? h.attr_double("/summary", "pmax_sem") : 0.0);
     }
-  } else {
+  } else if (fs::exists(path)) {
     auto c = read_csv(path);
     for (const char* need : {"gamma", "psi2", "pmax"})
       if (!c.count(need)) throw core::Error("option -fit_data = '" + path + "': no column '" + need + "'");
-    d.x = c["gamma"];
-    d.psi2 = c["psi2"];
-    d.pmax = c["pmax"];
-    d.psi2_sem = c.count("psi2_sem") ? c["psi2_sem"] : std::vector<double>(d.x.size(), 0.0);
-    d.pmax_sem = c.count("pmax_sem") ? c["pmax_sem"] : std::vector<double>(d.x.size(), 0.0);
+    const auto col = [&](const char* name) {
+      return c.count(name) ? c[name] : std::vector<double>(c["gamma"].size(), 0.0);
+    };
+    for (auto [to, name] : {std::pair{&d.x, "gamma"},
+                            {&d.psi2, "psi2"},
+                            {&d.pmax, "pmax"},
+                            {&d.psi2_sem, "psi2_sem"},
+                            {&d.pmax_sem, "pmax_sem"}}) {
+      const auto v = col(name);
+      to->insert(to->end(), v.begin(), v.end());
+    }
+  } else {
+    throw core::Error("option -fit_data: '" + path + "' is neither a directory nor a file");
   }
-  if (d.x.size() < 4) throw core::Error("option -fit_data = '" + path + "': fewer than 4 measured points");
-  d.sort();
+}
+
+// -fit_data: one or several comma-separated CSV files or scan directories; runs at the same Gamma
+// (other seeds) are merged into one point (sh::merge_repeats).
+sh::Curve read_data(MPI_Comm comm, const std::string& paths) {
+  sh::Curve d;
+  std::stringstream ss(paths);
+  for (std::string p; std::getline(ss, p, ',');)
+    if (!p.empty()) append_data(comm, p, d);
+  const std::size_t runs = d.x.size();
+  d = sh::merge_repeats(d);
+  if (d.x.size() < 4) throw core::Error("option -fit_data = '" + paths + "': fewer than 4 measured Gamma values");
+  if (runs > d.x.size()) {
+    int rank = 0;
+    MPI_Comm_rank(comm, &rank);
+    if (rank == 0)
+      std::printf("shaker-fit: %zu runs at %zu Gamma values (repeats averaged; error = max(propagated, scatter))\n",
+                  runs, d.x.size());
+  }
   return d;
 }
 
@@ -134,7 +164,7 @@ int main(int argc, char** argv) {
     const pattern::Options popt = pattern::options_from(cfg);
     const core::RunControl rc = core::RunControl::from_config(cfg);
     if (cfg.text("fit_data").empty())
-      throw core::Error("option -fit_data: give the measured curves (CSV or directory)");
+      throw core::Error("option -fit_data: give the measured curves (CSVs or scan directories, comma-separated)");
     const double fmin = cfg.real("fit_noise_min"), fmax = cfg.real("fit_noise_max");
     const double emin = cfg.real("fit_eps_min"), emax = cfg.real("fit_eps_max"), estep = cfg.real("fit_eps_step");
     if (!(fmax > fmin)) throw core::Error("options -fit_noise_min, -fit_noise_max: need min < max");
@@ -215,6 +245,8 @@ int main(int argc, char** argv) {
                            {"pmax", &data.pmax},
                            {"pmax_sem", &data.pmax_sem}})
       h.write_all<double>(std::string("/data/") + name, *v, {v->size()});
+    const std::vector<double> repeats(data.repeats.begin(), data.repeats.end());  // runs averaged per point
+    h.write_all<double>("/data/repeats", repeats, {repeats.size()});
     for (std::size_t k = 0; k < curves.size(); ++k) {
       const std::string g = "/sh/" + std::to_string(k);
       h.create_group(g);

@@ -28,6 +28,33 @@ TEST(ShFit, SteepestRiseOfALogisticWithNoise) {
   EXPECT_NEAR(sh::steepest_rise(x, yn), 0.094, 0.01);  // noise 0.02 on a rise of 0.6: within a spacing
 }
 
+TEST(ShFit, RepeatsAtTheSameGammaAreMergedWithTheLargerError) {
+  // Three seeds at Gamma = 2.0 (given out of order, one Gamma written with a 1e-12 round-off), one run
+  // at 1.9 and 2.1: merged to three points sorted by Gamma.
+  sh::Curve c;
+  c.x = {2.1, 2.0, 1.9, 2.0 + 1e-12, 2.0};
+  c.psi2 = {0.5, 0.30, 0.2, 0.36, 0.33};
+  c.psi2_sem = {0.01, 0.001, 0.002, 0.001, 0.001};
+  c.pmax = {0.7, 0.2, 0.1, 0.2, 0.2};
+  c.pmax_sem = {0.02, 0.03, 0.01, 0.03, 0.03};
+  const sh::Curve m = sh::merge_repeats(c);
+  ASSERT_EQ(m.x.size(), 3u);
+  EXPECT_DOUBLE_EQ(m.x[0], 1.9);
+  EXPECT_DOUBLE_EQ(m.x[2], 2.1);
+  EXPECT_EQ(m.repeats, (std::vector<int>{1, 3, 1}));
+  // Single runs keep their values and errors.
+  EXPECT_DOUBLE_EQ(m.psi2[0], 0.2);
+  EXPECT_DOUBLE_EQ(m.psi2_sem[0], 0.002);
+  EXPECT_DOUBLE_EQ(m.pmax_sem[2], 0.02);
+  // psi2 at 2.0: mean 0.33; scatter: sample sd of (0.30, 0.36, 0.33) = 0.03, / sqrt 3 = 0.01732,
+  // larger than the propagated sqrt(3) 0.001 / 3 = 5.8e-4.
+  EXPECT_NEAR(m.psi2[1], 0.33, 1e-15);
+  EXPECT_NEAR(m.psi2_sem[1], 0.03 / std::sqrt(3.0), 1e-12);
+  // pmax at 2.0: no scatter; the propagated error sqrt(3) 0.03 / 3 wins.
+  EXPECT_NEAR(m.pmax[1], 0.2, 1e-15);
+  EXPECT_NEAR(m.pmax_sem[1], 0.03 / std::sqrt(3.0), 1e-12);
+}
+
 TEST(ShFit, ExactDataGiveZeroResidualAndTheScale) {
   // SH curve psi2(eps) = exp(10 eps); data = 2.5 psi2_SH(eps(Gamma)) with Gamma_MF = 1.9 at the nodes.
   sh::Curve shc, data;
