@@ -28,6 +28,11 @@ void Curve::sort() {
   apply(psi2_sem);
   apply(pmax);
   apply(pmax_sem);
+  if (repeats.size() == idx.size()) {
+    std::vector<int> o(idx.size());
+    for (std::size_t i = 0; i < idx.size(); ++i) o[i] = repeats[idx[i]];
+    repeats = std::move(o);
+  }
 }
 
 Curve merge_repeats(const Curve& in) {

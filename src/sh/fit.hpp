@@ -23,8 +23,8 @@ namespace sh {
 struct Curve {
   std::vector<double> x;  // eps (SH) or Gamma (measured)
   std::vector<double> psi2, psi2_sem, pmax, pmax_sem;
-  void sort();               // by x
   std::vector<int> repeats;  // runs merged into each point (merge_repeats); empty: one each
+  void sort();               // by x (repeats too, when given)
 };
 
 // Points at the same x (runs with different seeds, e.g. from several scan directories) merged into

@@ -3,6 +3,7 @@
 // back and F is recovered within its reported uncertainty.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -53,6 +54,13 @@ TEST(ShFit, RepeatsAtTheSameGammaAreMergedWithTheLargerError) {
   // pmax at 2.0: no scatter; the propagated error sqrt(3) 0.03 / 3 wins.
   EXPECT_NEAR(m.pmax[1], 0.2, 1e-15);
   EXPECT_NEAR(m.pmax_sem[1], 0.03 / std::sqrt(3.0), 1e-12);
+  // Sorting a merged curve keeps each point's repeat count with it.
+  sh::Curve r = m;
+  for (auto* v : {&r.x, &r.psi2, &r.psi2_sem, &r.pmax, &r.pmax_sem}) std::reverse(v->begin(), v->end());
+  std::reverse(r.repeats.begin(), r.repeats.end());
+  r.sort();
+  EXPECT_EQ(r.repeats, m.repeats);
+  EXPECT_EQ(r.psi2, m.psi2);
 }
 
 TEST(ShFit, ExactDataGiveZeroResidualAndTheScale) {
