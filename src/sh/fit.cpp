@@ -37,16 +37,15 @@ void Curve::sort() {
 
 Curve merge_repeats(const Curve& in) {
   Curve c = in;
-  c.sort();
+  c.sort();  // also gives missing error columns zeros of the right length
   Curve out;
-  const auto sem_or_zero = [](const std::vector<double>& v, std::size_t i) { return i < v.size() ? v[i] : 0.0; };
   for (std::size_t i = 0; i < c.x.size();) {
     std::size_t j = i + 1;
     while (j < c.x.size() && std::abs(c.x[j] - c.x[i]) <= 1e-9 * std::max(1.0, std::abs(c.x[i]))) ++j;
     const double k = static_cast<double>(j - i);
     const auto merged = [&](const std::vector<double>& v, const std::vector<double>& sem, double& mean, double& err) {
       double sum = 0, own = 0;
-      for (std::size_t r = i; r < j; ++r) sum += v[r], own += sem_or_zero(sem, r) * sem_or_zero(sem, r);
+      for (std::size_t r = i; r < j; ++r) sum += v[r], own += sem[r] * sem[r];
       mean = sum / k;
       err = std::sqrt(own) / k;
       if (j - i >= 2) {
