@@ -7,17 +7,19 @@
 // engines that differ only in a speed option -- the priority structure (tournament tree, calendar
 // queue) and the deferred plate search (on, off) -- which give bit-identical trajectories and so do
 // exactly the same work ("nohints": without the prediction's prefetch hints, likewise); "noride" turns riding off
-// (-md_freeze_speed 0: slightly different trajectories, the cost of riding's contact searches). Variants are run
+// (-md_freeze_speed 0: slightly different trajectories, the cost of riding's contact searches); "reorderK" re-indexes
+// the particles by cell K times per cycle instead of once (locality; each final state is compared with the default's). Variants are run
 // interleaved, `repeats` times, `cycles` plate cycles each; medians are reported, and ratios against the default (tree,
 // bound on) measured in the same run.
 //
-//   bench_md [L=42] [warmup_cycles=10] [cycles=3] [repeats=3] [variants=tree,calendar,nobound,noride,nohints]
+//   bench_md [L=42] [warmup_cycles=10] [cycles=3] [repeats=3] [variants=tree,calendar,nobound,noride,nohints,reorderK]
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <numbers>
 #include <sstream>
@@ -57,6 +59,7 @@ struct Variant {
   bool bound;
   double v_freeze = 1e-2;  // riding (shaker-md's default); "noride" turns it off (not the same trajectories)
   bool hints = true;       // "nohints": without the engine's prefetch hints for a prediction's own records
+  int reorders = 1;        // "reorderK": re-index the particles K times per cycle instead of once
 };
 
 }  // namespace
@@ -110,10 +113,14 @@ int main(int argc, char** argv) {
     if (v == "nobound") variants.push_back({v, md::QueueKind::tournament, false});
     if (v == "noride") variants.push_back({v, md::QueueKind::tournament, true, 0.0});
     if (v == "nohints") variants.push_back({v, md::QueueKind::tournament, true, 1e-2, false});
+    if (v.rfind("reorder", 0) == 0 && v.size() > 7)
+      variants.push_back({v, md::QueueKind::tournament, true, 1e-2, true, std::max(1, std::atoi(v.c_str() + 7))});
   }
   std::vector<std::vector<double>> sec(variants.size());
   md::EventCounters per_cycle;
   std::size_t engine_bytes = 0;
+  std::vector<md::ParticleRecord> end_state;  // variant 0's final state: the others must reproduce it
+  std::vector<int> same(variants.size(), 1);
   for (int r = 0; r < repeats; ++r) {
     for (std::size_t v = 0; v < variants.size(); ++v) {
       md::EngineConfig cv = c;
@@ -126,12 +133,26 @@ int main(int argc, char** argv) {
       e.reorder();
       e.start(t_start);
       const double t0 = cpu_seconds();
+      const int R = variants[v].reorders;
       for (int k = 1; k <= cycles; ++k) {
+        for (int q = 1; q < R; ++q) {  // the extra re-indexings inside the cycle
+          e.advance_to(t_start + (k - 1) * T + q * T / R);
+          e.reorder();
+        }
         e.advance_to(t_start + k * T);
         e.reorder();
       }
       sec[v].push_back((cpu_seconds() - t0) / cycles);
       if (v == 0) per_cycle = e.counters(), engine_bytes = e.memory_bytes();
+      const std::vector<md::ParticleRecord> fin = e.records();
+      if (v == 0 && r == 0) end_state = fin;
+      const bool equal = fin.size() == end_state.size() &&
+                         std::equal(fin.begin(), fin.end(), end_state.begin(), [](const auto& a, const auto& b) {
+                           return a.id == b.id && a.x == b.x && a.y == b.y && a.z == b.z && a.vx == b.vx &&
+                                  a.vy == b.vy && a.vz == b.vz && a.t == b.t && a.count == b.count &&
+                                  a.cell == b.cell && std::memcmp(a.img, b.img, 3) == 0 && a.frozen == b.frozen;
+                         });
+      if (!equal) same[v] = 0;
     }
   }
   const double nn = static_cast<double>(n) * cycles;
@@ -152,9 +173,10 @@ int main(int argc, char** argv) {
     const double s = median(sec[v]);
     std::printf(
         "%-9s %.3f CPU s/cycle (median of %d; min %.3f max %.3f), %.3g pair+plate collisions/s, %.3g "
-        "events/s, time ratio to %s %.3f\n",
+        "events/s, time ratio to %s %.3f, final state %s\n",
         variants[v].name.c_str(), s, repeats, *std::min_element(sec[v].begin(), sec[v].end()),
-        *std::max_element(sec[v].begin(), sec[v].end()), coll / s, events / s, variants[0].name.c_str(), s / base);
+        *std::max_element(sec[v].begin(), sec[v].end()), coll / s, events / s, variants[0].name.c_str(), s / base,
+        same[v] ? "identical" : "DIFFERENT");
   }
   rusage ru;
   getrusage(RUSAGE_SELF, &ru);
