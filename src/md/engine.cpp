@@ -910,41 +910,47 @@ Vec3 Engine::momentum(double t) const {
   return m;
 }
 
+template <class Position, class F>
+void Engine::for_neighbours(int k, const Position& r, F&& f) const {
+  int ix, iy, iz;
+  m_grid.decode(m_cell[k], ix, iy, iz);
+  const Vec3 rk = r(k);
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int jx = (ix + dx + m_grid.nx()) % m_grid.nx(), jy = (iy + dy + m_grid.ny()) % m_grid.ny();
+        int jz = iz + dz;
+        if (m_grid.periodic_z())
+          jz = (jz + m_grid.nz()) % m_grid.nz();
+        else if (jz < 0 || jz >= m_grid.nz())
+          continue;
+        for (int l = m_grid.head(m_grid.index(jx, jy, jz)); l >= 0; l = m_p[l].next) {
+          if (l == k) continue;
+          Vec3 d = r(l) - rk;
+          d.x = min_image(d.x, m_lx);
+          d.y = min_image(d.y, m_ly);
+          if (m_grid.periodic_z()) d.z = min_image(d.z, m_lz);
+          f(l, d);
+        }
+      }
+}
+
 void Engine::check_event(int i, int j) const {
   // Debug validation after a real event: the particles involved overlap nobody, are above the plate.
+  const auto now = [&](int l) { return position(l, m_now); };
   auto check_one = [&](int k) {
-    const Vec3 rk = position(k, m_now);
     if (m_cfg.bottom == Bottom::plate) {
-      const double gap = rk.z - 0.5 - m_cfg.plate.z(m_now);
+      const double gap = now(k).z - 0.5 - m_cfg.plate.z(m_now);
       if (gap < -1e-12)
         throw core::Error("md: particle " + std::to_string(m_id[k]) + " below the plate by " + std::to_string(-gap),
                           false);
     }
-    int ix, iy, iz;
-    m_grid.decode(m_cell[k], ix, iy, iz);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int jx = (ix + dx + m_grid.nx()) % m_grid.nx(), jy = (iy + dy + m_grid.ny()) % m_grid.ny();
-          int jz = iz + dz;
-          if (m_grid.periodic_z())
-            jz = (jz + m_grid.nz()) % m_grid.nz();
-          else if (jz < 0 || jz >= m_grid.nz())
-            continue;
-          for (int l = m_grid.head(m_grid.index(jx, jy, jz)); l >= 0; l = m_p[l].next) {
-            if (l == k) continue;
-            const Vec3 rl = position(l, m_now);
-            Vec3 d = rl - rk;
-            d.x = min_image(d.x, m_lx);
-            d.y = min_image(d.y, m_ly);
-            if (m_grid.periodic_z()) d.z = min_image(d.z, m_lz);
-            if (norm(d) < 1.0 - 1e-10)
-              throw core::Error("md: overlap of particles " + std::to_string(m_id[k]) + " and " +
-                                    std::to_string(m_id[l]) + " at t = " + std::to_string(m_now) + ": distance " +
-                                    std::to_string(norm(d)),
-                                false);
-          }
-        }
+    for_neighbours(k, now, [&](int l, const Vec3& d) {
+      if (norm(d) < 1.0 - 1e-10)
+        throw core::Error("md: overlap of particles " + std::to_string(m_id[k]) + " and " + std::to_string(m_id[l]) +
+                              " at t = " + std::to_string(m_now) + ": distance " + std::to_string(norm(d)),
+                          false);
+    });
   };
   check_one(i);
   if (j >= 0) check_one(j);
@@ -955,6 +961,8 @@ StateCheck Engine::check_state(double t, double tol) const {
   const std::size_t n = m_p.size();
   std::vector<Vec3> r(n);
   for (std::size_t i = 0; i < n; ++i) r[i] = position(i, t);
+  const auto at = [&](int l) { return r[static_cast<std::size_t>(l)]; };
+  const double cx = m_lx / m_grid.nx(), cy = m_ly / m_grid.ny(), cz = m_lz / m_grid.nz();
   for (std::size_t i = 0; i < n; ++i) {
     if (m_cfg.bottom == Bottom::plate) {
       const double gap = r[i].z - 0.5 - m_cfg.plate.z(t);
@@ -963,30 +971,15 @@ StateCheck Engine::check_state(double t, double tol) const {
     }
     int ix, iy, iz;
     m_grid.decode(m_cell[i], ix, iy, iz);
-    const double cx = m_lx / m_grid.nx(), cy = m_ly / m_grid.ny(), cz = m_lz / m_grid.nz();
     if (r[i].x < ix * cx - tol || r[i].x > (ix + 1) * cx + tol || r[i].y < iy * cy - tol ||
         r[i].y > (iy + 1) * cy + tol || r[i].z < iz * cz - tol || r[i].z > (iz + 1) * cz + tol)
       ++s.wrong_cell;
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int jx = (ix + dx + m_grid.nx()) % m_grid.nx(), jy = (iy + dy + m_grid.ny()) % m_grid.ny();
-          int jz = iz + dz;
-          if (m_grid.periodic_z())
-            jz = (jz + m_grid.nz()) % m_grid.nz();
-          else if (jz < 0 || jz >= m_grid.nz())
-            continue;
-          for (int l = m_grid.head(m_grid.index(jx, jy, jz)); l >= 0; l = m_p[l].next) {
-            if (static_cast<std::size_t>(l) <= i) continue;
-            Vec3 d = r[l] - r[i];
-            d.x = min_image(d.x, m_lx);
-            d.y = min_image(d.y, m_ly);
-            if (m_grid.periodic_z()) d.z = min_image(d.z, m_lz);
-            const double dist = norm(d);
-            s.min_distance = std::min(s.min_distance, dist);
-            if (dist < 1.0 - tol) ++s.overlaps;
-          }
-        }
+    for_neighbours(static_cast<int>(i), at, [&](int l, const Vec3& d) {
+      if (static_cast<std::size_t>(l) < i) return;  // each pair once
+      const double dist = norm(d);
+      s.min_distance = std::min(s.min_distance, dist);
+      if (dist < 1.0 - tol) ++s.overlaps;
+    });
   }
   return s;
 }

@@ -255,6 +255,10 @@ class Engine {
   double restitution_pair(double vn, double ta, double tb);
   std::uint64_t tie_key(int i, const Event& e) const;
   void check_event(int i, int j) const;
+  // Calls f(l, d) for every particle l != k in the 27 cells around k's cell, d = the minimum-image
+  // separation r_l - r_k of the positions r (validation code: check_event, check_state).
+  template <class Position, class F>
+  void for_neighbours(int k, const Position& r, F&& f) const;
   void index_ids();
 
   EngineConfig m_cfg;

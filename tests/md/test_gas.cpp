@@ -150,3 +150,18 @@ TEST(MdGas, HomogeneousCoolingFollowsHaffInCollisions) {
   }
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(mean_ratio[k], 1.0, 0.02) << "tau = " << taus[k];
 }
+
+TEST(MdGas, StateCheckFindsPlantedOverlapsThroughThePeriodicImages) {
+  // The checker behind every "no overlap" assertion above (and the -md_validate debug option) must see
+  // what it is there to see: in a periodic 6^3 box, spheres 0.9 apart through the x boundary (minimum
+  // image) and 0.2 apart through the z boundary are overlaps; a pair at exactly one diameter is not
+  // (tolerance 1e-10); each pair is counted once.
+  md::Engine e(gas_config(6.0, 1.0));
+  const std::vector<md::Vec3> r = {{0.2, 3, 3}, {5.3, 3, 3}, {3, 1, 3}, {3, 2, 3}, {1, 5, 5.9}, {1, 5, 0.1}};
+  const std::vector<md::Vec3> v(r.size(), md::Vec3{0, 0, 0});
+  e.set_particles(r, v, 0.0);
+  const md::StateCheck c = e.check_state(0.0);
+  EXPECT_EQ(c.overlaps, 2u);
+  EXPECT_NEAR(c.min_distance, 0.2, 1e-12);
+  EXPECT_EQ(c.wrong_cell, 0u);
+}
