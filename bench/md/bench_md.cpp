@@ -8,9 +8,9 @@
 // queue) and the deferred plate search (on, off) -- which give bit-identical trajectories and so do
 // exactly the same work ("nohints": without the prediction's prefetch hints, likewise); "noride" turns riding off
 // (-md_freeze_speed 0: slightly different trajectories, the cost of riding's contact searches); "reorderK" re-indexes
-// the particles by cell K times per cycle instead of once (locality; each final state is compared with the default's). Variants are run
-// interleaved, `repeats` times, `cycles` plate cycles each; medians are reported, and ratios against the default (tree,
-// bound on) measured in the same run.
+// the particles by cell K times per cycle instead of once (locality; each final state is compared with the default's).
+// Variants are run interleaved, `repeats` times, `cycles` plate cycles each; medians are reported, and ratios against
+// the default (tree, bound on) measured in the same run.
 //
 //   bench_md [L=42] [warmup_cycles=10] [cycles=3] [repeats=3] [variants=tree,calendar,nobound,noride,nohints,reorderK]
 #include <sys/resource.h>
