@@ -19,7 +19,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <ctime>
 #include <numbers>
 #include <sstream>
@@ -146,12 +145,8 @@ int main(int argc, char** argv) {
       if (v == 0) per_cycle = e.counters(), engine_bytes = e.memory_bytes();
       const std::vector<md::ParticleRecord> fin = e.records();
       if (v == 0 && r == 0) end_state = fin;
-      const bool equal = fin.size() == end_state.size() &&
-                         std::equal(fin.begin(), fin.end(), end_state.begin(), [](const auto& a, const auto& b) {
-                           return a.id == b.id && a.x == b.x && a.y == b.y && a.z == b.z && a.vx == b.vx &&
-                                  a.vy == b.vy && a.vz == b.vz && a.t == b.t && a.count == b.count &&
-                                  a.cell == b.cell && std::memcmp(a.img, b.img, 3) == 0 && a.frozen == b.frozen;
-                         });
+      const bool equal =
+          fin.size() == end_state.size() && std::equal(fin.begin(), fin.end(), end_state.begin(), md::same_state);
       if (!equal) same[v] = 0;
     }
   }

@@ -141,6 +141,13 @@ struct ParticleRecord {
   std::uint8_t frozen = 0;         // 1: rides the plate since t (z = z + z_p(t') - z_p(t), v = z_p'(t'))
 };
 
+// Every stored field equal: the bit-for-bit comparisons of restarts (tests) and speed variants (bench).
+inline bool same_state(const ParticleRecord& a, const ParticleRecord& b) {
+  return a.id == b.id && a.x == b.x && a.y == b.y && a.z == b.z && a.vx == b.vx && a.vy == b.vy && a.vz == b.vz &&
+         a.t == b.t && a.count == b.count && a.cell == b.cell && a.img[0] == b.img[0] && a.img[1] == b.img[1] &&
+         a.img[2] == b.img[2] && a.frozen == b.frozen;
+}
+
 struct StateCheck {
   double min_distance = 1e300;   // smallest pair distance [sigma]
   double min_plate_gap = 1e300;  // smallest z - sigma/2 - z_p [sigma]

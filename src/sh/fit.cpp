@@ -14,25 +14,18 @@ void Curve::sort() {
   std::vector<std::size_t> idx(x.size());
   std::iota(idx.begin(), idx.end(), 0);
   std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return x[a] < x[b]; });
-  auto apply = [&](std::vector<double>& v) {
-    if (v.size() != idx.size()) {
-      v.assign(idx.size(), 0.0);
-      return;
-    }
-    std::vector<double> o(v.size());
+  auto permute = [&](auto& v) {
+    auto o = v;
     for (std::size_t i = 0; i < idx.size(); ++i) o[i] = v[idx[i]];
     v = std::move(o);
   };
-  apply(x);
-  apply(psi2);
-  apply(psi2_sem);
-  apply(pmax);
-  apply(pmax_sem);
-  if (repeats.size() == idx.size()) {
-    std::vector<int> o(idx.size());
-    for (std::size_t i = 0; i < idx.size(); ++i) o[i] = repeats[idx[i]];
-    repeats = std::move(o);
-  }
+  // A missing error column becomes zeros of the right length; repeats stay empty when not given.
+  for (auto* v : {&x, &psi2, &psi2_sem, &pmax, &pmax_sem})
+    if (v->size() == idx.size())
+      permute(*v);
+    else
+      v->assign(idx.size(), 0.0);
+  if (repeats.size() == idx.size()) permute(repeats);
 }
 
 Curve merge_repeats(const Curve& in) {

@@ -42,14 +42,8 @@ std::vector<std::pair<std::string, std::string>> small(const std::string& out) {
 void expect_same(const std::vector<md::ParticleRecord>& a, const std::vector<md::ParticleRecord>& b) {
   ASSERT_EQ(a.size(), b.size());
   std::size_t diff = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const auto& p = a[i];
-    const auto& q = b[i];
-    const bool same = p.id == q.id && p.x == q.x && p.y == q.y && p.z == q.z && p.vx == q.vx && p.vy == q.vy &&
-                      p.vz == q.vz && p.t == q.t && p.count == q.count && p.cell == q.cell && p.img[0] == q.img[0] &&
-                      p.img[1] == q.img[1] && p.img[2] == q.img[2];
-    if (!same) ++diff;
-  }
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!md::same_state(a[i], b[i])) ++diff;
   EXPECT_EQ(diff, 0u) << "particles differing bit for bit";
 }
 
