@@ -32,7 +32,7 @@ with wall seconds, steps and RHS evaluations (steps x stages) per cycle, and the
                                when the run reaches saturation)
 --variants "label:options" ... replaces a psi study's variant list (reference: --reference, else the last).
 
-Options: --exe (default build/continuum/bin/shaker-continuum), --out (scratch dir), --cycles T A
+Options: --exe (default build/release/bin/shaker-continuum), --out (scratch dir), --cycles T A
 (transient, averaged), --phases P, --gamma, --extra "options for every run", --keep (reuse results).
 """
 import argparse
@@ -219,7 +219,7 @@ def main():
     ap.add_argument("--study", default="dz", choices=list(STUDIES) + list(PSI_STUDIES) + ["custom"])
     ap.add_argument("--variants", nargs="*", default=[])
     ap.add_argument("--reference", default=None)
-    ap.add_argument("--exe", default=os.path.join(ROOT, "build/continuum/bin/shaker-continuum"))
+    ap.add_argument("--exe", default=os.path.join(ROOT, "build/release/bin/shaker-continuum"))
     ap.add_argument("--scene", default=None, help="default scenes/paper-uniform-profiles.yaml (scheme_psi: its own)")
     ap.add_argument("--out", default="/tmp/continuum-study")
     ap.add_argument("--cycles", nargs=2, type=int, default=None, help="default 15 5 (scheme_psi: 26 0)")
