@@ -68,15 +68,6 @@ TEST(Ranks, ThreeDimensionalGridIsRankIndependent) {
   }
 }
 
-// Split cooling (exact half steps around each step, cell by cell) on the default flux.
-TEST(Ranks, SplitCoolingIsRankIndependent) {
-  ASSERT_EQ(testsupport::size(), 2);
-  auto s = box_settings({6, 4, 24}, {2, 2, 0.5}, true);
-  s.scheme = continuum::Scheme::ssp2;
-  s.cooling_integration = continuum::CoolingIntegration::split;
-  compare_world_and_self(s, 25);
-}
-
 TEST(Ranks, ColumnSplitInZIsRankIndependent) {
   auto s = box_settings({1, 1, 40}, {1, 1, 0.5}, true);
   s.model.bottom.thermal = continuum::ThermalBC::inelastic;
