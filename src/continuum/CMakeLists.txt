@@ -1,7 +1,6 @@
 # Continuum model: Jenkins-Richman granular hydrodynamics on PETSc DMDA/TS (docs/continuum.md).
 add_library(shaker_continuum
   boundary.cpp
-  cooling.cpp
   field_writer.cpp
   initial_condition.cpp
   observables.cpp
@@ -21,4 +20,4 @@ add_executable(shaker-continuum main.cpp)
 target_link_libraries(shaker-continuum PRIVATE shaker_continuum shaker_warnings)
 # The RHS loops vectorise only without errno (sqrt) and with FP-exception flags not modelled (selects
 # evaluate both arms); neither changes a value: the results equal the reference kernel bit for bit.
-set_source_files_properties(rhs.cpp time_step.cpp cooling.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+set_source_files_properties(rhs.cpp time_step.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

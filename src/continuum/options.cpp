@@ -57,12 +57,8 @@ const core::ParamTable& options_table() {
         .choice("scheme", "ssp2", {"euler", "ssp2", "ssp3"},
                 "explicit time scheme: forward Euler (the paper's first order), SSP RK2 (Heun), SSP RK(4,3)")
         .real("cfl", 0.8, "1", "factor C of the advective, viscous and conductive step limits", Range::left_open(0, 10))
-        .real("cooling_fraction", 0.2, "1",
-              "largest fraction of T the cooling may remove in one step (-cont_cooling rhs only)",
+        .real("cooling_fraction", 0.2, "1", "largest fraction of T the cooling may remove in one step",
               Range::left_open(0, 10))
-        .choice("cooling", "rhs", {"rhs", "split"},
-                "collisional cooling: in the RHS with the other terms (step limited by -cont_cooling_fraction), or "
-                "split (Strang: its exact solution for half a step before and after each step of the rest)")
         .real("dt_max", 0.05, "sqrt(sigma/g)", "largest time step", Range::left_open(0, 1e3))
         .real("dt_floor", 1e-7, "sqrt(sigma/g)", "a physical step below this is a collapse: the run stops",
               Range::nonnegative(1))
@@ -170,7 +166,6 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   s.drive_omega = scene.omega;
   s.cfl = c.real("cont_cfl");
   s.cooling_fraction = c.real("cont_cooling_fraction");
-  s.cooling_integration = c.text("cont_cooling") == "split" ? CoolingIntegration::split : CoolingIntegration::rhs;
   s.dt_max = c.real("cont_dt_max");
   s.dt_floor = c.real("cont_dt_floor");
 

@@ -4,7 +4,6 @@
 #include <string>
 
 #include "continuum/boundary.hpp"
-#include "continuum/cooling.hpp"
 #include "core/error.hpp"
 
 namespace continuum {
@@ -30,20 +29,8 @@ double SolverSettings::cell_volume() const {
 
 bool Solver::s_force_scatter = false;
 
-namespace {
-// With split cooling the RHS kernel and the step limits see the model without its cooling term.
-SolverSettings rhs_settings(SolverSettings s) {
-  if (s.cooling_integration == CoolingIntegration::split) s.model.cooling = false;
-  return s;
-}
-}  // namespace
-
 Solver::Solver(MPI_Comm comm, const SolverSettings& s)
-    : m_comm(comm),
-      m_settings(rhs_settings(s)),
-      m_kernel(m_settings.model),
-      m_policy(s.cfl, s.cooling_fraction, s.dt_max, s.dt_floor),
-      m_split_cooling(s.cooling_integration == CoolingIntegration::split && s.model.cooling) {
+    : m_comm(comm), m_settings(s), m_kernel(s.model), m_policy(s.cfl, s.cooling_fraction, s.dt_max, s.dt_floor) {
   core::check_petsc(setup(), "continuum solver set-up");
 }
 
@@ -209,27 +196,17 @@ StepChoice Solver::step(double t_event, Limit event) {
   const Rates r = rates();
   m_last_rates = r;
   const StepChoice c = m_policy.choose(r, t, t_event, event);
-  double* u = nullptr;
-  if (m_split_cooling) {  // Strang: cooling dt/2, the rest dt, cooling dt/2 (second order)
-    core::check_petsc(VecGetArray(m_u, &u), "VecGetArray");
-    cool_owned(u, 0.5 * c.dt);
-    core::check_petsc(VecRestoreArray(m_u, &u), "VecRestoreArray");
-  }
   core::check_petsc(TSSetTimeStep(m_ts, c.dt), "TSSetTimeStep");
   core::check_petsc(TSStep(m_ts), "TSStep");
   // Land exactly on the event instant (t + (t_event - t) need not round to t_event).
   if (c.dt == t_event - t) set_time(t_event);
+  double* u = nullptr;
   core::check_petsc(VecGetArray(m_u, &u), "VecGetArray");
-  if (m_split_cooling) cool_owned(u, 0.5 * c.dt);
   const FloorReport fr = enforce_floors(m_box, m_settings.model, u);
   core::check_petsc(VecRestoreArray(m_u, &u), "VecRestoreArray");
   add_floor_report(fr);
   ++m_steps;
   return c;
-}
-
-void Solver::cool_owned(double* u, double tau) const {
-  cool_exactly(m_box, m_settings.model, m_kernel.closures(), u, tau);
 }
 
 void Solver::add_floor_report(const FloorReport& fr) {

@@ -26,11 +26,6 @@ namespace continuum {
 enum class Scheme { euler, ssp2, ssp3 };
 const char* scheme_name(Scheme s);
 
-// How the collisional cooling is integrated: in the RHS with the other terms (its step limit f_cool),
-// or split off (Strang): an exact half step of cooling (cooling.hpp) before and after each explicit step
-// of the other terms, which then has no cooling limit. Only where model.cooling is on.
-enum class CoolingIntegration { rhs, split };
-
 struct SolverSettings {
   ModelParams model;
   std::array<int, 3> cells{1, 1, 160};  // global cells; cells[0] = cells[1] = 1 selects the 1-D column
@@ -39,10 +34,9 @@ struct SolverSettings {
   double drive_omega = 0.0;             // omega
   Scheme scheme = Scheme::ssp2;
   double cfl = 0.4;                // C of the advective/viscous/conductive limits
-  double cooling_fraction = 0.05;  // f_cool (CoolingIntegration::rhs only)
-  CoolingIntegration cooling_integration = CoolingIntegration::rhs;
-  double dt_max = 1.0;     // absolute cap on the step
-  double dt_floor = 1e-7;  // a physical step below this is a collapse (error)
+  double cooling_fraction = 0.05;  // f_cool
+  double dt_max = 1.0;             // absolute cap on the step
+  double dt_floor = 1e-7;          // a physical step below this is a collapse (error)
   bool column() const { return cells[0] == 1 && cells[1] == 1; }
   double cell_volume() const;  // of the active directions (the column: dz per unit area)
 };
@@ -124,9 +118,7 @@ class Solver {
   Vec m_u = nullptr, m_local = nullptr;
   Box m_box;
   void add_floor_report(const FloorReport& r);
-  bool m_serial = false;         // one rank: serial_ghost_exchange instead of DMGlobalToLocal
-  bool m_split_cooling = false;  // Strang splitting of the cooling (the RHS and the rates then omit it)
-  void cool_owned(double* u_owned, double tau) const;
+  bool m_serial = false;  // one rank: serial_ghost_exchange instead of DMGlobalToLocal
   long long m_steps = 0;
   FloorReport m_floors;
   Rates m_last_rates;

@@ -151,66 +151,6 @@ TEST(HomogeneousCooling, HaffLawAndTemporalOrder) {
   }
 }
 
-// Split cooling (-cont_cooling split): in the homogeneous cooling state the rest of the equations do
-// nothing, so each step is two exact half steps of cooling and T(t) is Haff's law to round-off, however
-// long the step (here up to 10 t0, where the explicit cooling would need f_cool / zeta0 steps). The step
-// limits no longer include the cooling (rate 0). Tolerance: a few ulps per step.
-TEST(HomogeneousCooling, SplitCoolingIsHaffsLawExactly) {
-  const double nu = 0.2, n = 6 * nu / pi, T0 = 1.0;
-  const Closures cl(continuum::ClosureParams{});
-  const double t0 = 2 / (cl.cooling(n, T0) / (1.5 * n * T0));
-  for (const Scheme scheme : {Scheme::euler, Scheme::ssp2, Scheme::ssp3}) {
-    for (const double dt : {t0 / 8, t0, 10 * t0}) {
-      auto s = fixed_dt(box_settings({3, 3, 3}, {1, 1, 1}, false), dt, scheme);
-      s.cooling_integration = continuum::CoolingIntegration::split;
-      continuum::Solver solver(PETSC_COMM_SELF, s);
-      set_field(solver, [&](double, double, double) { return Prim{n, 0, 0, 0, T0}; });
-      EXPECT_EQ(solver.rates().cooling, 0.0);
-      run_fixed(solver, 8);
-      const double t = 8 * dt, haff = T0 / ((1 + t / t0) * (1 + t / t0));
-      for_owned(solver, [&](int, int, int, const double* U) {
-        EXPECT_NEAR(continuum::to_primitive(U, s.model).T / haff, 1.0, 1e-13)
-            << continuum::scheme_name(scheme) << " dt/t0 = " << dt / t0;
-        EXPECT_EQ(U[0], n);
-      });
-    }
-  }
-}
-
-// Split cooling with the rest of the equations: Strang splitting around SSP RK2 is second order in time.
-// A rough periodic state (e = 0.7, no gravity: every term but gravity acts, the cooling rate zeta ~ 1-3)
-// over t = 0.08 at dt = 0.004 and 0.002, against the unsplit SSP(4,3) at dt = 2.5e-4 (its own error,
-// ~(dt/16)^3, is far below the split scheme's); max over cells of |E - E_ref|. Order 2 +- 0.25 (the
-// ratio of two errors; the errors are in the asymptotic range at these steps, and a first-order
-// splitting -- cooling for a whole step on one side only -- gives order 1).
-TEST(HomogeneousCooling, SplitCoolingIsSecondOrderWithSsp2) {
-  const std::array<int, 3> cells{6, 6, 6};
-  const std::array<double, 3> dx{1, 1, 1};
-  const double t_end = 0.08;
-  auto energies = [&](double dt, Scheme scheme, continuum::CoolingIntegration ci) {
-    auto s = fixed_dt(box_settings(cells, dx, false), dt, scheme);
-    s.model.closures.restitution = 0.7;
-    s.cooling_integration = ci;
-    continuum::Solver solver(PETSC_COMM_SELF, s);
-    set_field(solver, rough_field(cells, dx));
-    run_fixed(solver, int(std::lround(t_end / dt)));
-    EXPECT_NEAR(solver.time(), t_end, 1e-12);
-    std::vector<double> e;
-    for_owned(solver, [&](int, int, int, const double* U) { e.push_back(U[4]); });
-    return e;
-  };
-  const auto ref = energies(2.5e-4, Scheme::ssp3, continuum::CoolingIntegration::rhs);
-  double err[2];
-  for (int r = 0; r < 2; ++r) {
-    const auto e = energies(0.004 / (1 << r), Scheme::ssp2, continuum::CoolingIntegration::split);
-    err[r] = 0;
-    for (std::size_t c = 0; c < e.size(); ++c) err[r] = std::max(err[r], std::fabs(e[c] - ref[c]));
-  }
-  const double p = std::log2(err[0] / err[1]);
-  std::printf("  split ssp2: max |E - E_ref| %.3e -> %.3e, order %.3f\n", err[0], err[1], p);
-  EXPECT_NEAR(p, 2.0, 0.25);
-}
-
 // B3: u_x = U0 sin(k y) in the cooling state decays as U0 (1 + t/t0)^(-nu0 k^2 t0), nu0 = mu(T0)/n.
 // Tolerance 0.5% on the exponent at 32 cells per wavelength; the error falls as dx^2 (32 -> 64).
 TEST(HomogeneousCooling, ShearModeDecay) {
