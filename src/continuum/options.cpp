@@ -24,6 +24,9 @@ const core::ParamTable& options_table() {
         .real("nu_f", 0.49, "1", "freezing fraction: end of Carnahan-Starling in g0", Range::left_open(0.3, 0.6))
         .real("nu_max", 0.63, "1", "g0 is evaluated at min(nu, nu_max) (clipping of the dense layer); < nu_c",
               Range::left_open(0.3, 0.7405))
+        .real("transport_scale", 1.0, "1",
+              "mu, lambda, kappa times this factor (sensitivity to (1+e)-dependent transport coefficients; 1: off)",
+              Range::left_open(0, 10))
         .real("nu_transport", 1.0, "1",
               "mu, lambda, kappa take G at min(nu, nu_transport) (dense-transport sensitivity study; 1: off)",
               Range::left_open(0.1, 1))
@@ -134,6 +137,7 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   m.closures.nu_f = c.real("cont_nu_f");
   m.closures.nu_max = c.real("cont_nu_max");
   m.closures.nu_transport = c.real("cont_nu_transport");
+  m.closures.transport_scale = c.real("cont_transport_scale");
   m.spacing = {r.dx, r.dx, dz};
   m.walls = true;
   const auto tang = c.text("cont_bc_tangential") == "no_slip" ? TangentialBC::no_slip : TangentialBC::free_slip;

@@ -169,6 +169,32 @@ TEST(Closures, TransportClippedAtNuTransport) {
   EXPECT_DOUBLE_EQ(c.shear_viscosity(6 * 0.5 / pi, T), full.shear_viscosity(6 * 0.5 / pi, T));
 }
 
+// The transport-scale probe: mu, lambda, kappa and their kinetic parts scale by the factor (to 1 ulp:
+// one extra product), everything else (p, gamma, c^2) is unchanged; the default 1 changes no bit.
+TEST(Closures, TransportScaleMultipliesOnlyTheTransportCoefficients) {
+  ClosureParams p;
+  p.transport_scale = 0.85;
+  const Closures c(p), full{ClosureParams{}};
+  for (const double nu : {0.05, 0.3, 0.5, 0.62}) {
+    const double n = 6 * nu / pi, T = 0.7;
+    const auto a = c.evaluate_with_sound_speed(n, T), b = full.evaluate_with_sound_speed(n, T);
+    EXPECT_NEAR(a.mu / b.mu, 0.85, 1e-15) << nu;
+    EXPECT_NEAR(a.lambda / b.lambda, 0.85, 1e-15) << nu;
+    EXPECT_NEAR(a.kappa / b.kappa, 0.85, 1e-15) << nu;
+    EXPECT_NEAR(a.mu_kinetic / b.mu_kinetic, 0.85, 1e-15) << nu;
+    EXPECT_NEAR(a.kappa_kinetic / b.kappa_kinetic, 0.85, 1e-15) << nu;
+    EXPECT_EQ(a.p, b.p);
+    EXPECT_EQ(a.gamma, b.gamma);
+    EXPECT_EQ(a.c2, b.c2);
+    const auto k = c.evaluate(n, T);
+    EXPECT_EQ(k.mu, a.mu);
+    EXPECT_EQ(k.kappa, a.kappa);
+    EXPECT_NEAR(c.shear_viscosity(n, T), a.mu, 1e-13 * a.mu);
+    EXPECT_NEAR(c.bulk_viscosity(n, T), a.lambda, 1e-13 * a.lambda);
+    EXPECT_NEAR(c.conductivity(n, T), a.kappa, 1e-13 * a.kappa);
+  }
+}
+
 // Inelastic wall: no loss for an elastic wall, (1 - e_w^2) n g0 T^{3/2} / sqrt(2 pi) otherwise.
 TEST(Closures, WallDissipation) {
   const Closures c = closures();

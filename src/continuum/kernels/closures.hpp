@@ -35,6 +35,10 @@ struct ClosureParams {
   double nu_f = 0.49;         // freezing fraction (end of Carnahan-Starling)
   double nu_max = 0.63;       // g0 continues along its tangent beyond nu_max
   double nu_transport = 1.0;  // mu, lambda, kappa take G at min(nu, nu_transport) (>= nu_max: no effect)
+  // mu, lambda and kappa (kinetic and collisional parts) times this factor: the sensitivity probe for
+  // physics.md's [OPEN] question whether the transport coefficients carry (1+e)-dependent factors
+  // (docs/continuum.md "Onset"). 1: the elastic Enskog values (multiplying by 1 changes no bit).
+  double transport_scale = 1.0;
 };
 
 // Everything the RHS needs at one state (n, T), sharing sqrt(T), g0 and G.
@@ -104,15 +108,16 @@ class Closures {
   double pressure(double n, double T) const { return n * T * (1.0 + m_zfac * G(solid_fraction(n))); }
   double shear_viscosity(double n, double T) const {
     const double g = G_transport(solid_fraction(n));
-    return (5.0 * sqrt_pi / 96.0) * n * std::sqrt(T) * (1.0 / g + 16.0 / 5.0 + (64.0 / 25.0) * (1.0 + 12.0 / pi) * g);
+    return (5.0 * sqrt_pi / 96.0) * n * std::sqrt(T) * (1.0 / g + 16.0 / 5.0 + (64.0 / 25.0) * (1.0 + 12.0 / pi) * g) *
+           m_p.transport_scale;
   }
   double bulk_viscosity(double n, double T) const {
-    return (8.0 / (3.0 * sqrt_pi)) * n * G_transport(solid_fraction(n)) * std::sqrt(T);
+    return (8.0 / (3.0 * sqrt_pi)) * n * G_transport(solid_fraction(n)) * std::sqrt(T) * m_p.transport_scale;
   }
   double conductivity(double n, double T) const {
     const double g = G_transport(solid_fraction(n));
     return (225.0 * sqrt_pi / 1152.0) * n * std::sqrt(T) *
-           (1.0 / g + 24.0 / 5.0 + (16.0 / 25.0) * (9.0 + 32.0 / pi) * g);
+           (1.0 / g + 24.0 / 5.0 + (16.0 / 25.0) * (9.0 + 32.0 / pi) * g) * m_p.transport_scale;
   }
   double cooling(double n, double T) const { return m_cool * n * T * std::sqrt(T) * G(solid_fraction(n)); }
 
@@ -163,6 +168,7 @@ class Closures {
         c.kappa_kinetic + (225.0 * sqrt_pi / 1152.0) * nst * (24.0 / 5.0 + (16.0 / 25.0) * (9.0 + 32.0 / pi) * gt);
     c.gamma = m_cool * nst * T * g;
     c.c2 = T * (z + m_zfac * nu * (g0v + nu * dg0(nu)) + (2.0 / 3.0) * z * z);
+    scale_transport(c);
     return c;
   }
 
@@ -184,10 +190,19 @@ class Closures {
     c.kappa =
         c.kappa_kinetic + (225.0 * sqrt_pi / 1152.0) * nst * (24.0 / 5.0 + (16.0 / 25.0) * (9.0 + 32.0 / pi) * gt);
     c.gamma = m_cool * nst * T * g;
+    scale_transport(c);
     return c;
   }
 
  private:
+  void scale_transport(Coefficients& c) const {
+    const double s = m_p.transport_scale;
+    c.mu *= s;
+    c.lambda *= s;
+    c.kappa *= s;
+    c.mu_kinetic *= s;
+    c.kappa_kinetic *= s;
+  }
   double g0_torquato(double nu) const {
     if (nu < m_p.nu_f) {
       const double a = 1.0 - nu;
