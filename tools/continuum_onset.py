@@ -7,7 +7,9 @@ with wavelength --wavelength (default 21 sigma, the paper's) along x, averaged o
 /fields/zcm -- fitted as log P = a + s * cycle over the last --window cycles (a growing pattern has
 s > 0, a decaying one s < 0; a saturated one s ~ 0 with a large <psi^2>). The mode, not <psi^2>, decides:
 with central lateral fluxes, decaying grid-scale noise can dominate <psi^2> of a stable layer. A Gamma is
-"patterned" if <psi^2> at the end exceeds --threshold (sigma^2) or s > 0; Gamma_c is bracketed by the
+"patterned" if <psi^2> at the end exceeds --threshold (sigma^2) or s > 0, unless <psi^2> at the end is below
+--roundoff (default 1e-20 sigma^2, i.e. z_cm uniform to ~1e-10 sigma: the layer has decayed to round-off,
+where the mode's rate is the noise of the last bits, not growth); Gamma_c is bracketed by the
 largest flat and the smallest patterned Gamma, and estimated by interpolating s to zero when the
 bracket's ends have opposite signs.
 
@@ -76,6 +78,7 @@ def main():
     ap.add_argument("root")
     ap.add_argument("--window", type=int, default=20)
     ap.add_argument("--threshold", type=float, default=1e-3)
+    ap.add_argument("--roundoff", type=float, default=1e-20)
     ap.add_argument("--wavelength", type=float, default=21.0)
     ap.add_argument("--plot", default=None)
     a = ap.parse_args()
@@ -83,9 +86,11 @@ def main():
     print("| Gamma | cycles | <psi^2> (avg) | <psi^2> (last) | growth rate of the lambda mode /cycle | P_max (avg) | lambda (last) | state |")
     print("|---|---|---|---|---|---|---|---|")
     for r in rows:
-        r["patterned"] = r["psi2_end"] > a.threshold or r["rate"] > 0
+        roundoff = r["psi2_end"] < a.roundoff
+        r["patterned"] = not roundoff and (r["psi2_end"] > a.threshold or r["rate"] > 0)
+        state = "pattern" if r["patterned"] else ("flat (round-off)" if roundoff else "flat")
         print(f"| {r['gamma']:.3f} | {r['cycles']} | {r['psi2']:.3e} | {r['psi2_end']:.3e} | {r['rate']:+.4f} | "
-              f"{r['pmax']:.3f} | {r['wavelength']:.1f} | {'pattern' if r['patterned'] else 'flat'} |")
+              f"{r['pmax']:.3f} | {r['wavelength']:.1f} | {state} |")
     flat = [r for r in rows if not r["patterned"]]
     pat = [r for r in rows if r["patterned"]]
     hi = min(pat, key=lambda r: r["gamma"]) if pat else None
