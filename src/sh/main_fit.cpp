@@ -75,12 +75,14 @@ std::vector<std::string> split_csv(const std::string& line) {
   return out;
 }
 
-// Rows of a CSV with a header, as name -> column (numbers; non-numeric cells become NaN).
+// Rows of a CSV with a header, as name -> column (numbers; non-numeric cells become NaN). Empty lines and
+// lines starting with '#' (comments, also before the header) are skipped.
 std::map<std::string, std::vector<double>> read_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw core::Error("cannot read " + path);
   std::string line;
-  std::getline(in, line);
+  while (std::getline(in, line) && (line.empty() || line[0] == '#')) {
+  }
   const auto names = split_csv(line);
   std::map<std::string, std::vector<double>> cols;
   while (std::getline(in, line)) {

@@ -2,7 +2,8 @@
 # shaker-fit end to end on CSV input (no SH runs): analytic SH-like curves whose shape depends on F are
 # written as an SH sweep CSV for F in {0.005, 0.007, 0.01, 0.014, 0.02}; the "measured" curves are the
 # F = 0.01 ones mapped with Gamma_c^MF = 1.965 and scaled by 2. The fit must return F = 0.01 (a node,
-# R^2 = 0 there), Gamma_c^MF = 1.965 and scale 2, and write fit.h5 and fit.csv.
+# R^2 = 0 there), Gamma_c^MF = 1.965 and scale 2, and write fit.h5 and fit.csv. The data CSV starts with
+# comment lines.
 #   usage: fit_cli.sh <shaker-fit> <scratch dir>
 set -euo pipefail
 exe=$1
@@ -29,7 +30,8 @@ g = np.arange(1.7, 2.3001, 0.025)
 e = (g - 1.965) / 1.965
 p, q = curves(0.01, e)
 with open(f"{d}/data.csv", "w") as f:
-    f.write("gamma,psi2,pmax,psi2_sem,pmax_sem\n")
+    # comment lines before the header are skipped (a bug once took the first line for the header)
+    f.write("# synthetic measured curves\n#\ngamma,psi2,pmax,psi2_sem,pmax_sem\n")
     for a, b, c in zip(g, p, q):
         f.write(f"{a:.17g},{2 * b:.17g},{c:.17g},{2e-4 * b:.17g},0.001\n")
 PY
