@@ -68,6 +68,13 @@ def collect(root, window, wavelength=21.0):
     return sorted(rows, key=lambda r: r["gamma"])
 
 
+def state(row, threshold=1e-3, roundoff=1e-20):
+    """'pattern', 'flat' or 'flat (round-off)' for one collected run (see the module's docstring)."""
+    if row["psi2_end"] < roundoff:
+        return "flat (round-off)"
+    return "pattern" if row["psi2_end"] > threshold or row["rate"] > 0 else "flat"
+
+
 def f_last(path, col):
     with h5py.File(path, "r") as f:
         return f["series/" + col][-1]
@@ -86,11 +93,10 @@ def main():
     print("| Gamma | cycles | <psi^2> (avg) | <psi^2> (last) | growth rate of the lambda mode /cycle | P_max (avg) | lambda (last) | state |")
     print("|---|---|---|---|---|---|---|---|")
     for r in rows:
-        roundoff = r["psi2_end"] < a.roundoff
-        r["patterned"] = not roundoff and (r["psi2_end"] > a.threshold or r["rate"] > 0)
-        state = "pattern" if r["patterned"] else ("flat (round-off)" if roundoff else "flat")
+        st = state(r, a.threshold, a.roundoff)
+        r["patterned"] = st == "pattern"
         print(f"| {r['gamma']:.3f} | {r['cycles']} | {r['psi2']:.3e} | {r['psi2_end']:.3e} | {r['rate']:+.4f} | "
-              f"{r['pmax']:.3f} | {r['wavelength']:.1f} | {state} |")
+              f"{r['pmax']:.3f} | {r['wavelength']:.1f} | {st} |")
     flat = [r for r in rows if not r["patterned"]]
     pat = [r for r in rows if r["patterned"]]
     hi = min(pat, key=lambda r: r["gamma"]) if pat else None

@@ -20,6 +20,9 @@ set_tests_properties(continuum.main.unknown_option PROPERTIES PASS_REGULAR_EXPRE
 # tools/compare_profiles.py (MD vs continuum profiles) on synthetic input with known answers.
 add_test(NAME continuum.compare_profiles COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_profiles.py)
 set_tests_properties(continuum.compare_profiles PROPERTIES LABELS unit)
+# tools/continuum_onset.py's classification on synthetic scans (growing, decaying, decayed to round-off).
+add_test(NAME continuum.onset_tool COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_continuum_onset.py)
+set_tests_properties(continuum.onset_tool PROPERTIES LABELS unit)
 
 # Stripes grown to saturation (the sensitivity setting nu_t = 0.60): the step must not collapse at their
 # flanks (regression: it did with the central lateral flux alone).
