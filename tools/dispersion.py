@@ -13,7 +13,13 @@ layer) or the dominant mode and its harmonics hold less than --min_share (0.4) o
 ("mode share"; disorder). Writes <dir>/dispersion.csv for each scan and <first dir>/dispersion.png with every scan's points
 (e.g. MD and continuum, as in the paper's figure).
 
-  tools/dispersion.py runs/dispersion [runs/dispersion-cont ...] [--field zcm] [--no-plot]
+A scan may also be given as such a CSV file (the model, Gamma and box in its '# key = value' comment
+lines), so that a figure can be redrawn from kept summaries (docs/data/) after the runs are gone; the PNG
+then goes next to the first CSV, or to --png. An empty mode share (a summary that did not keep it) leaves
+the pattern decision to <psi^2> alone.
+
+  tools/dispersion.py runs/dispersion [runs/dispersion-cont ...] [--field zcm] [--no-plot] [--png FILE]
+  tools/dispersion.py docs/data/dispersion-md.csv docs/data/dispersion-continuum.csv --png docs/img/dispersion.png
 """
 import argparse
 import glob
@@ -73,8 +79,55 @@ def collect(root, field):
 
 def patterned(r, flat_psi2, min_share):
     """A run has stripes unless its <psi^2> is below flat_psi2 (the continuum's flat layer: ~1e-8) or
-    its dominant mode and harmonics hold less than min_share of the x power (MD's disorder)."""
-    return r[7] >= flat_psi2 and r[10] >= min_share
+    its dominant mode and harmonics hold less than min_share of the x power (MD's disorder; a NaN share,
+    not kept in a summary, does not decide)."""
+    return r[7] >= flat_psi2 and not r[10] < min_share
+
+
+def write_csv(path, model, box, rows):
+    """The scan's rows with its model, Gamma and box as '# key = value' lines (read_csv reads them back)."""
+    with open(path, "w") as f:
+        f.write(f"# model = {model}\n# gamma = {box[0]!r}\n# lx = {box[1]!r}\n# ly = {box[2]!r}\n")
+        f.write(",".join(COLUMNS) + "\n")
+        for r in rows:
+            f.write(",".join(repr(x) for x in r) + "\n")
+
+
+def read_csv(path):
+    """(model, rows, (Gamma, L_x, L_y)) of a CSV written by write_csv or kept in docs/data: comment lines
+    '# key = value' (other comments ignored), then the COLUMNS header (any order), then one row per run;
+    an empty field is NaN."""
+    meta, header, rows = {}, None, []
+    with open(path) as f:
+        for line in f:
+            line = line.strip()
+            if not line:
+                continue
+            if line.startswith("#"):
+                key, eq, value = line[1:].partition("=")
+                if eq:
+                    meta[key.strip()] = value.strip()
+                continue
+            fields = [x.strip() for x in line.split(",")]
+            if header is None:
+                missing = [c for c in COLUMNS if c not in fields]
+                if missing:
+                    sys.exit(f"dispersion: {path}: header lacks {', '.join(missing)}")
+                header = fields
+                continue
+            if len(fields) != len(header):
+                sys.exit(f"dispersion: {path}: a row has {len(fields)} fields, the header {len(header)}")
+            value = dict(zip(header, fields))
+            row = [float(value[c]) if value[c] else float("nan") for c in COLUMNS]
+            for k in (1, 9):  # m and cycles are counts (NaN where a flat run has no mode)
+                row[k] = int(row[k]) if row[k] == row[k] else row[k]
+            rows.append(row)
+    for key in ("model", "gamma", "lx", "ly"):
+        if key not in meta:
+            sys.exit(f"dispersion: {path}: no '# {key} = ...' line")
+    if not rows:
+        sys.exit(f"dispersion: {path}: no rows")
+    return meta["model"], sorted(rows), (float(meta["gamma"]), float(meta["lx"]), float(meta["ly"]))
 
 
 def print_table(rows, flat_psi2, min_share):
@@ -95,26 +148,28 @@ def model_of(root):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("roots", nargs="+", help="scan directories (several: e.g. an MD and a continuum scan, "
-                    "plotted together; the CSV goes into each, the PNG into the first)")
+    ap.add_argument("roots", nargs="+", help="scan directories or their CSV summaries (several: e.g. an MD and "
+                    "a continuum scan, plotted together; a directory gets its CSV, the PNG goes into the first)")
     ap.add_argument("--field", default="zcm", help="z_cm field to analyse (default zcm, the 2 sigma bins)")
     ap.add_argument("--flat_psi2", type=float, default=1e-3, help="no pattern below this <psi^2> (sigma^2)")
     ap.add_argument("--min_share", type=float, default=0.4,
                     help="no pattern if the dominant x mode and its harmonics hold less of the x power")
     ap.add_argument("--no-plot", action="store_true")
+    ap.add_argument("--png", help="where the picture goes (default: dispersion.png in the first scan's directory)")
     a = ap.parse_args()
     scans = []
     for root in a.roots:
-        rows, box = collect(root, a.field)
-        if not rows:
-            sys.exit("dispersion: no finished runs under " + root)
-        print(f"\n{model_of(root)}: {root}\n")
+        if os.path.isfile(root):
+            model, rows, box = read_csv(root)
+        else:
+            rows, box = collect(root, a.field)
+            if not rows:
+                sys.exit("dispersion: no finished runs under " + root)
+            model = model_of(root)
+            write_csv(os.path.join(root, "dispersion.csv"), model, box, rows)
+        print(f"\n{model}: {root}\n")
         print_table(rows, a.flat_psi2, a.min_share)
-        with open(os.path.join(root, "dispersion.csv"), "w") as f:
-            f.write(",".join(COLUMNS) + "\n")
-            for r in rows:
-                f.write(",".join(repr(x) for x in r) + "\n")
-        scans.append((model_of(root), rows, box))
+        scans.append((model, rows, box))
     if a.no_plot:
         return
     import matplotlib
@@ -123,7 +178,7 @@ def main():
     rows0 = scans[0][1]
     depth = rows0[0][5] / (1.0 + 1.1 * rows0[0][0] ** -1.32)
     x = np.linspace(0.13, 0.5, 200)
-    fig, ax = plt.subplots(figsize=(5, 4))
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
     ax.fill_between(x, fit_wavelength(x, depth, 1.29), fit_wavelength(x, depth, 1.35), color="0.85")
     ax.plot(x, fit_wavelength(x, depth), "k-", label="λ/H = 1 + 1.1 f*$^{-1.32}$ (experiment)")
     for k, (model, rows, _) in enumerate(scans):
@@ -140,13 +195,16 @@ def main():
         hi = np.array([r[4] for r in rows]) - lam
         shift = 0.004 * (k - 0.5 * (len(scans) - 1))  # side by side where the models agree
         ax.errorbar(fs + shift, lam, [lo, hi], fmt="os^v"[k % 4], capsize=3, mfc="none" if k else None,
-                    label=f"{model} (quantisation interval)")
+                    label=model)
     ax.set_xlabel("f*")
-    ax.set_ylabel("λ (σ)")
+    ax.set_ylabel("λ (σ); bars: quantisation interval L$_x$/(m ± 1/2)")
+    ax.set_ylim(top=1.45 * ax.get_ylim()[1])  # room for the legend above the points
     ax.set_title("Dispersion, Γ = %g, %g × %g box" % scans[0][2])
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
-    fig.savefig(os.path.join(a.roots[0], "dispersion.png"), dpi=110)
+    first = a.roots[0]
+    png = a.png or os.path.join(os.path.dirname(first) if os.path.isfile(first) else first, "dispersion.png")
+    fig.savefig(png, dpi=110)
 
 
 if __name__ == "__main__":
