@@ -13,7 +13,10 @@ where the mode's rate is the noise of the last bits, not growth); Gamma_c is bra
 largest flat and the smallest patterned Gamma, and estimated by interpolating s to zero when the
 bracket's ends have opposite signs.
 
-  tools/continuum_onset.py runs/cont-onset [--window 20] [--threshold 1e-3] [--plot onset.png]
+--csv FILE keeps the table as a CSV summary (the run's options in '# ' comment lines from --note), so that
+a scan can be quoted after its run directories are gone (docs/data/).
+
+  tools/continuum_onset.py runs/cont-onset [--window 20] [--threshold 1e-3] [--plot onset.png] [--csv F --note "..."]
 """
 import argparse
 import glob
@@ -88,6 +91,8 @@ def main():
     ap.add_argument("--roundoff", type=float, default=1e-20)
     ap.add_argument("--wavelength", type=float, default=21.0)
     ap.add_argument("--plot", default=None)
+    ap.add_argument("--csv", default=None, help="write the table to this CSV file")
+    ap.add_argument("--note", action="append", default=[], help="a comment line for the CSV (repeatable)")
     a = ap.parse_args()
     rows = collect(a.root, a.window, a.wavelength)
     print("| Gamma | cycles | <psi^2> (avg) | <psi^2> (last) | growth rate of the lambda mode /cycle | P_max (avg) | lambda (last) | state |")
@@ -97,6 +102,16 @@ def main():
         r["patterned"] = st == "pattern"
         print(f"| {r['gamma']:.3f} | {r['cycles']} | {r['psi2']:.3e} | {r['psi2_end']:.3e} | {r['rate']:+.4f} | "
               f"{r['pmax']:.3f} | {r['wavelength']:.1f} | {st} |")
+    if a.csv:
+        with open(a.csv, "w") as f:
+            for line in a.note:
+                f.write(f"# {line}\n")
+            f.write(f"# tools/continuum_onset.py --window {a.window} --wavelength {a.wavelength} "
+                    f"--threshold {a.threshold} --roundoff {a.roundoff}\n")
+            f.write("gamma,cycles,psi2_avg,psi2_last,rate,pmax_avg,lambda_last,state\n")
+            for r in rows:
+                f.write(f"{r['gamma']!r},{r['cycles']},{r['psi2']:.6g},{r['psi2_end']:.6g},{r['rate']:.6g},"
+                        f"{r['pmax']:.6g},{r['wavelength']:.6g},{state(r, a.threshold, a.roundoff)}\n")
     flat = [r for r in rows if not r["patterned"]]
     pat = [r for r in rows if r["patterned"]]
     hi = min(pat, key=lambda r: r["gamma"]) if pat else None

@@ -2,7 +2,9 @@
 """tools/continuum_onset.py on synthetic scans with known answers: a growing lambda = 21 sigma mode is a
 pattern, a decaying one is flat, and a layer decayed to round-off (<psi^2> ~ 1e-29) is flat even when
 the last bits of its mode grow (the rate of noise at round-off once made it a "pattern")."""
+import csv
 import os
+import subprocess
 import sys
 import tempfile
 
@@ -44,4 +46,16 @@ with tempfile.TemporaryDirectory() as root:
     print(states, {g: round(r["rate"], 3) for g, r in rows.items()})
     ok = states == {1.8: "flat", 1.9: "flat (round-off)", 2.0: "pattern"}
     ok &= abs(rows[2.0]["rate"] - 0.2) < 1e-6 and abs(rows[1.8]["rate"] + 0.2) < 1e-6 and rows[1.9]["rate"] > 0
+    # The CSV summary (--csv, with --note comment lines) holds the same states and rates.
+    out = os.path.join(root, "onset.csv")
+    tool = os.path.join(os.path.dirname(os.path.abspath(continuum_onset.__file__)), "continuum_onset.py")
+    r = subprocess.run([sys.executable, tool, root, "--csv", out, "--note", "synthetic scan"],
+                       capture_output=True, text=True)
+    with open(out) as f:
+        lines = f.read().splitlines()
+    kept = list(csv.DictReader(line for line in lines if not line.startswith("#")))
+    print(lines[0], [(k["gamma"], k["state"], k["rate"]) for k in kept])
+    ok &= r.returncode == 0 and lines[0] == "# synthetic scan"
+    ok &= {float(k["gamma"]): k["state"] for k in kept} == states
+    ok &= all(abs(float(k["rate"]) - rows[float(k["gamma"])]["rate"]) < 1e-5 for k in kept)
     sys.exit(0 if ok else 1)
