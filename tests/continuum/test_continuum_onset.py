@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """tools/continuum_onset.py on synthetic scans with known answers: a growing lambda = 21 sigma mode is a
 pattern, a decaying one is flat, and a layer decayed to round-off (<psi^2> ~ 1e-29) is flat even when
-the last bits of its mode grow (the rate of noise at round-off once made it a "pattern")."""
+the last bits of its mode grow (the rate of noise at round-off once made it a "pattern"); the
+--csv summary holds the same states and rates."""
 import csv
 import os
 import subprocess
