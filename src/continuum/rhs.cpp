@@ -283,7 +283,7 @@ struct SumArgs {
   double g_eff;
 };
 
-template <bool AX, bool AY, bool Cool>
+template <bool AX, bool AY, bool Cool, bool FaceWork>
 CONT_INLINE void sum_run(const SumArgs& a, std::ptrdiff_t g0, std::ptrdiff_t f0, std::ptrdiff_t len) {
   const double g_eff = a.g_eff;
   const std::ptrdiff_t sx = a.sf[0], sy = a.sf[1], sz = a.sf[2];
@@ -324,7 +324,11 @@ CONT_INLINE void sum_run(const SumArgs& a, std::ptrdiff_t g0, std::ptrdiff_t f0,
     r3 -= (Z3[t + sz] - Z3[t]) * idz;
     r4 -= (Z4[t + sz] - Z4[t]) * idz;
     r3 -= rho[t] * g_eff;
-    r4 -= mz[t] * g_eff;
+    if constexpr (FaceWork) {
+      r4 -= 0.5 * (Z0[t] + Z0[t + sz]) * g_eff;
+    } else {
+      r4 -= mz[t] * g_eff;
+    }
     if constexpr (Cool) r4 -= gam[t];
     R0[t] = r0;
     R1[t] = r1;
@@ -358,9 +362,9 @@ using SumFn = void (*)(const SumArgs&, std::ptrdiff_t, std::ptrdiff_t, std::ptrd
   TARGET void prims_##SUFFIX(const PrimArgs& a, std::ptrdiff_t begin, std::ptrdiff_t count) {               \
     prim_run<NeedC>(a, begin, count);                                                                       \
   }                                                                                                         \
-  template <bool AX, bool AY, bool Cool>                                                                    \
+  template <bool AX, bool AY, bool Cool, bool FaceWork>                                                     \
   TARGET void sums_##SUFFIX(const SumArgs& a, std::ptrdiff_t g0, std::ptrdiff_t f0, std::ptrdiff_t len) {   \
-    sum_run<AX, AY, Cool>(a, g0, f0, len);                                                                  \
+    sum_run<AX, AY, Cool, FaceWork>(a, g0, f0, len);                                                        \
   }
 
 CONT_CLONES(portable, )
@@ -423,23 +427,29 @@ PrimFn pick_prim(RhsVariant v, bool need_c) {
   }
 }
 
-template <bool AX, bool AY, bool Cool>
+template <bool AX, bool AY, bool Cool, bool FaceWork>
 SumFn pick_sum(RhsVariant v) {
   switch (v) {
     case RhsVariant::avx2:
-      return &sums_avx2<AX, AY, Cool>;
+      return &sums_avx2<AX, AY, Cool, FaceWork>;
     case RhsVariant::avx512:
-      return &sums_avx512<AX, AY, Cool>;
+      return &sums_avx512<AX, AY, Cool, FaceWork>;
     default:
-      return &sums_portable<AX, AY, Cool>;
+      return &sums_portable<AX, AY, Cool, FaceWork>;
   }
 }
 
-SumFn pick_sum(RhsVariant v, bool ax, bool ay, bool cool) {
-  if (ax && ay) return cool ? pick_sum<true, true, true>(v) : pick_sum<true, true, false>(v);
-  if (ax) return cool ? pick_sum<true, false, true>(v) : pick_sum<true, false, false>(v);
-  if (ay) return cool ? pick_sum<false, true, true>(v) : pick_sum<false, true, false>(v);
-  return cool ? pick_sum<false, false, true>(v) : pick_sum<false, false, false>(v);
+template <bool AX, bool AY>
+SumFn pick_sum(RhsVariant v, bool cool, bool face_work) {
+  if (cool) return face_work ? pick_sum<AX, AY, true, true>(v) : pick_sum<AX, AY, true, false>(v);
+  return face_work ? pick_sum<AX, AY, false, true>(v) : pick_sum<AX, AY, false, false>(v);
+}
+
+SumFn pick_sum(RhsVariant v, bool ax, bool ay, bool cool, bool face_work) {
+  if (ax && ay) return pick_sum<true, true>(v, cool, face_work);
+  if (ax) return pick_sum<true, false>(v, cool, face_work);
+  if (ay) return pick_sum<false, true>(v, cool, face_work);
+  return pick_sum<false, false>(v, cool, face_work);
 }
 
 }  // namespace
@@ -598,7 +608,8 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
     m_sum[c].resize(std::size_t(plane) * P);
     sa.R[c] = m_sum[c].data();
   }
-  const SumFn sum = pick_sum(m_variant, act[0], act[1], m_model.cooling);
+  const SumFn sum = pick_sum(m_variant, act[0], act[1], m_model.cooling,
+                             m_model.gravity_work == ModelParams::GravityWork::face);
   const bool one_run = n0 * n1 == 1 && plane == 1;  // the column: a slab is one contiguous run
 
   for (int k0 = kbeg; k0 < kend; k0 += P) {

@@ -207,6 +207,7 @@ void ReferenceRhsKernel::evaluate(const Box& b, const double* u, double g_eff, d
     fst[d][2] = std::ptrdiff_t(fs[0]) * fs[1];
   }
   const bool cooling = m_model.cooling;
+  const bool face_work = m_model.gravity_work == ModelParams::GravityWork::face && act[2];
   std::size_t o = 0;
   for (int k = 0; k < b.size[2]; ++k)
     for (int j = 0; j < b.size[1]; ++j)
@@ -222,7 +223,13 @@ void ReferenceRhsKernel::evaluate(const Box& b, const double* u, double g_eff, d
         const std::size_t gc = b.ghost_index(b.start[0] + i, b.start[1] + j, b.start[2] + k);
         const double* U = u + ndof * gc;
         r[3] -= U[0] * g_eff;
-        r[4] -= U[3] * g_eff;
+        if (face_work) {
+          const std::ptrdiff_t f0 = i * fst[2][0] + j * fst[2][1] + k * fst[2][2];
+          const double zm = m_flux[2][ndof * f0], zp = m_flux[2][ndof * (f0 + fst[2][2])];
+          r[4] -= 0.5 * (zm + zp) * g_eff;
+        } else {
+          r[4] -= U[3] * g_eff;
+        }
         if (cooling) r[4] -= m_gam[gc];
         double* out = rhs + ndof * o;
         for (int c = 0; c < ndof; ++c) out[c] = r[c];

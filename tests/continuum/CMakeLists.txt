@@ -49,3 +49,5 @@ if(SHAKER_VALIDATION)
   set_tests_properties(continuum.hard.3d.gamma3.0 PROPERTIES LABELS validation TIMEOUT 36000
                        ENVIRONMENT "${SHAKER_MPI_ENV}")
 endif()
+shaker_gtest(test_continuum_hydrostatic SOURCES test_hydrostatic.cpp LIBS shaker_continuum)
+add_mpi_test(NAME continuum.hydrostatic NP 1 COMMAND test_continuum_hydrostatic LABELS verification)

@@ -1,0 +1,210 @@
+// Hydrostatic layers (validation.md B6(a), the continuum side of the A8 bridge test): an elastic (e = 1)
+// column between adiabatic, free-slip walls under constant gravity relaxes from a disturbed state to
+// rest, and its rest state must be isothermal and follow the Carnahan-Starling hydrostatic profile
+//   dp/dz = -n g,  p = n T Z(nu),  Z = 1 + 4 nu g0(nu),  g0 = (1 - nu/2)/(1 - nu)^3,  nu = pi n/6,
+// with the column's own mass and (energy-conserving) temperature. The profile is integrated here
+// independently of the solver (RK4 in z, shooting on the mass); the integrator itself is checked
+// against validation.md's table (T = 1, N_L = 2: phi(sigma/2) = 0.28500, z_cm = 2.9589 sigma measured
+// from the plate; the continuum's z = 0 is the plane of the particle centres at sigma/2).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "solver_fixtures.hpp"
+
+using namespace cont_test;
+using continuum::Limit;
+
+namespace {
+constexpr double pi = 3.14159265358979323846;
+
+double pressure(double n, double T) {  // elastic Enskog-CS pressure (physics.md A.3 with e = 1)
+  const double nu = pi * n / 6.0;
+  const double g0 = (1.0 - 0.5 * nu) / std::pow(1.0 - nu, 3);
+  return n * T * (1.0 + 4.0 * nu * g0);
+}
+
+// n(z) on [0, L] with n(0) = n0: dn/dz = -n g / (dp/dn)_T, RK4 with step h; returns samples at z = i h.
+std::vector<double> profile(double n0, double T, double g, double L, double h) {
+  auto rate = [&](double n) {
+    const double dn = 1e-6 * n;
+    const double dpdn = (pressure(n + dn, T) - pressure(n - dn, T)) / (2 * dn);
+    return -n * g / dpdn;
+  };
+  const int m = int(std::lround(L / h));
+  std::vector<double> n(m + 1);
+  n[0] = n0;
+  for (int i = 0; i < m; ++i) {
+    const double k1 = rate(n[i]), k2 = rate(n[i] + 0.5 * h * k1), k3 = rate(n[i] + 0.5 * h * k2),
+                 k4 = rate(n[i] + h * k3);
+    n[i + 1] = n[i] + h * (k1 + 2 * k2 + 2 * k3 + k4) / 6.0;
+  }
+  return n;
+}
+
+double simpson(const std::vector<double>& f, double h, int i0, int i1) {  // over samples i0..i1 (even count)
+  double s = f[i0] + f[i1];
+  for (int i = i0 + 1; i < i1; ++i) s += (i - i0) % 2 ? 4 * f[i] : 2 * f[i];
+  return s * h / 3.0;
+}
+
+// The hydrostatic profile of mass M (per unit area) on [0, L] at temperature T: n(0) by bisection.
+std::vector<double> profile_of_mass(double M, double T, double g, double L, double h) {
+  double lo = 1e-6, hi = 0.9 * 6.0 / pi * 0.49;  // nu(0) below freezing (the CS branch)
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    const auto n = profile(mid, T, g, L, h);
+    (simpson(n, h, 0, int(n.size()) - 1) < M ? lo : hi) = mid;
+  }
+  return profile(0.5 * (lo + hi), T, g, L, h);
+}
+
+}  // namespace
+
+// The independent integrator against validation.md A8's [NUM] table (LDA, T = 1, N_L = 2; 5 digits).
+TEST(Hydrostatic, ProfileIntegratorMatchesTheTable) {
+  const double h = 1e-3, L = 30;
+  const auto n = profile_of_mass(2.0, 1.0, 1.0, L, h);
+  std::vector<double> zn(n.size());
+  for (std::size_t i = 0; i < n.size(); ++i) zn[i] = double(i) * h * n[i];
+  const double zcm = simpson(zn, h, 0, int(n.size()) - 1) / 2.0 + 0.5;  // from the plate: + sigma/2
+  std::printf("phi(0) = %.5f (table 0.28500), z_cm = %.4f (table 2.9589)\n", pi * n[0] / 6, zcm);
+  EXPECT_NEAR(pi * n[0] / 6, 0.28500, 1e-5);  // the table's last digit
+  EXPECT_NEAR(zcm, 2.9589, 1e-4);
+}
+
+namespace {
+
+struct Relaxed {
+  std::vector<double> n, T;  // cell values at the end
+  double max_speed = 0;      // largest |u_z| at the end
+  double time = 0;
+};
+
+// An elastic column of mass 2 (N_L = 2) at T = 1 started from its hydrostatic profile with a
+// disturbance (a sound wave, u_z = 0.05 sin(pi z / L), and 10 % more density in the lower half than
+// the profile, T uniform), between adiabatic free-slip walls, run to t_end.
+Relaxed relax(double dz, double L, double t_end, continuum::FluxScheme flux, bool face_work) {
+  const int nz = int(std::lround(L / dz));
+  auto s = box_settings({1, 1, nz}, {1, 1, dz}, true);
+  s.model.closures.restitution = 1.0;
+  s.model.closures.nu_c = 0.64;
+  s.model.flux = flux;
+  if (face_work) s.model.gravity_work = continuum::ModelParams::GravityWork::face;
+  s.model.density_floor = 1e-12;
+  s.model.temperature_floor = 1e-12;
+  s.model.diffusivity_max = 10;  // caps mu/n and kappa/n in the dilute top (the rest state does not depend on it)
+  s.gravity = 1.0;
+  s.cfl = 0.8;
+  s.dt_floor = 0;
+  continuum::Solver solver(PETSC_COMM_SELF, s);
+  const double h = 1e-3;
+  const auto n0 = profile_of_mass(2.0, 1.0, 1.0, L, h);
+  set_field(solver, [&](double, double, double z) {
+    const double nz_ = n0[std::size_t(std::lround(z / h))] * (z < 0.5 * L ? 1.1 : 1.0);
+    return Prim{nz_, 0, 0, 0.05 * std::sin(pi * z / L), 1.0};
+  });
+  while (solver.time() < t_end) solver.step(t_end, Limit::cycle_end);
+  Relaxed r;
+  r.time = solver.time();
+  for_owned(solver, [&](int, int, int, const double* U) {
+    const double n = U[0], uz = U[3] / n;
+    r.n.push_back(n);
+    r.T.push_back((2.0 / 3.0) * (U[4] / n - 0.5 * uz * uz));
+    if (n > 1e-3) r.max_speed = std::max(r.max_speed, std::fabs(uz));
+  });
+  return r;
+}
+
+}  // namespace
+
+// B6(a). Central fluxes (the verification default), face gravity work. Measured (t = 200, L = 16σ):
+// T spread 7e-7 (Δz = 0.25) and 2e-7 (0.125); the density of each pair of neighbouring cells, averaged,
+// within 3.5e-4 and 1.0e-4 (relative to n(0)) of the exact cell averages; each cell on its own carries an odd-even
+// zigzag of amplitude 0.049 Δz n(0) (1.2e-2 and 6.2e-3): the central z balance p_{k+1} - p_{k-1} =
+// -2 Δz g n_k decouples odd and even cells, and the mirror wall (face pressure p_0 instead of
+// p_0 + g n_0 Δz/2) offsets one against the other. The bounds: 1e-5 on the T spread; the pair averages
+// within 0.01 Δz² (measured 3.5e-4 and 1.0e-4: 0.0056 and 0.0067 Δz²) and second order; the zigzag below
+// 0.06 Δz n(0) and falling with Δz (first order, the property documented in docs/continuum.md
+// "Hydrostatic layers").
+TEST(Hydrostatic, ElasticColumnRelaxesToTheIsothermalHydrostaticProfile) {
+  const double L = 16;
+  double zigzag_prev = 0, pair_prev = 0;
+  for (double dz : {0.25, 0.125}) {
+    const Relaxed r = relax(dz, L, 200.0, continuum::FluxScheme::central, true);
+    double mass = 0, Tn = 0, Tmax = 0, Tmin = 1e300;
+    for (std::size_t k = 0; k < r.n.size(); ++k) {
+      mass += r.n[k] * dz, Tn += r.n[k] * r.T[k] * dz;
+      if (r.n[k] > 1e-3) Tmax = std::max(Tmax, r.T[k]), Tmin = std::min(Tmin, r.T[k]);
+    }
+    const double Tbar = Tn / mass;
+    const int sub = 64;  // Simpson samples per cell
+    const double h = dz / sub;
+    const auto ex = profile_of_mass(mass, Tbar, 1.0, L, h);
+    std::vector<double> avg(r.n.size());
+    for (std::size_t k = 0; k < r.n.size(); ++k) avg[k] = simpson(ex, h, int(k) * sub, int(k + 1) * sub) / dz;
+    double pair_err = 0, zigzag = 0;
+    for (std::size_t k = 0; k + 1 < r.n.size(); k += 2) {
+      pair_err = std::max(pair_err, std::fabs(0.5 * (r.n[k] + r.n[k + 1]) - 0.5 * (avg[k] + avg[k + 1])));
+      zigzag = std::max(zigzag, 0.5 * std::fabs((r.n[k] - avg[k]) - (r.n[k + 1] - avg[k + 1])));
+    }
+    pair_err /= avg[0], zigzag /= avg[0];
+    std::printf("dz %.3f: Tbar %.6f, T spread %.2e, |u_z| max %.2e, pair-averaged n error %.2e, zigzag %.2e = %.3f dz\n",
+                dz, Tbar, (Tmax - Tmin) / Tbar, r.max_speed, pair_err, zigzag, zigzag / dz);
+    EXPECT_LT((Tmax - Tmin) / Tbar, 1e-5) << dz;
+    EXPECT_LT(pair_err, 0.01 * dz * dz) << dz;
+    EXPECT_LT(zigzag, 0.06 * dz) << dz;
+    if (zigzag_prev > 0) {
+      EXPECT_LT(zigzag, 0.6 * zigzag_prev);
+      EXPECT_LT(pair_err, pair_prev / 2.5);  // second order in the pair averages (measured 3.4x per halving)
+    }
+    zigzag_prev = zigzag, pair_prev = pair_err;
+  }
+}
+
+namespace {
+// Total energy with the potential energy of the plate-frame gravity: sum of E + n g z over the cells.
+double total_energy(const continuum::Solver& solver, double g) {
+  const auto& st = solver.settings();
+  double e = 0;
+  for_owned(solver, [&](int i, int j, int k, const double* U) { e += U[4] + U[0] * g * centre(st, i, j, k)[2]; });
+  return e * st.cell_volume();
+}
+}  // namespace
+
+// The gravity work (the bug -cont_gravity_work face fixes): with the work taken from the cell's n u_z,
+// a flux with dissipation on the density (Rusanov, MUSCL-Rusanov: the default muscl_z across z faces)
+// moves mass by its face fluxes but charges gravity's work by the cells' momenta, so a stratified layer
+// gains or loses energy that no physics supplies: the elastic column above heated by 4 % in T per 100
+// time units at Δz = 0.25 (muscl_z). With the work from the mean mass flux of the cell's z faces, E + n g z
+// is conserved to round-off (every RK stage is a sum of face-flux differences and these sources).
+// 2000 steps of the disturbed elastic column, muscl_z: face work conserves to 1e-12 relative (round-off
+// of ~2000 steps of sums over 128 cells); the cell work drifts by more than 1e-5 (measured ~1e-3).
+TEST(Hydrostatic, FaceGravityWorkConservesEnergyWithPotential) {
+  double drift[2] = {0, 0};
+  for (int face = 0; face < 2; ++face) {
+    const double dz = 0.125, L = 16;
+    auto s = box_settings({1, 1, int(L / dz)}, {1, 1, dz}, true);
+    s.model.closures.restitution = 1.0;
+    s.model.flux = continuum::FluxScheme::muscl_z;
+    if (face) s.model.gravity_work = continuum::ModelParams::GravityWork::face;
+    s.model.diffusivity_max = 10;
+    s.gravity = 1.0;
+    s.cfl = 0.8;
+    s.dt_floor = 0;
+    continuum::Solver solver(PETSC_COMM_SELF, s);
+    const auto n0 = profile_of_mass(2.0, 1.0, 1.0, L, 1e-3);
+    set_field(solver, [&](double, double, double z) {
+      return Prim{n0[std::size_t(std::lround(z / 1e-3))] * (z < 0.5 * L ? 1.1 : 1.0), 0, 0, 0.05 * std::sin(pi * z / L), 1.0};
+    });
+    const double e0 = total_energy(solver, 1.0);
+    for (int n = 0; n < 2000; ++n) solver.step(1e300, Limit::cycle_end);
+    drift[face] = std::fabs(total_energy(solver, 1.0) / e0 - 1.0);
+    std::printf("gravity work %s: relative change of E + n g z over 2000 steps (t = %.2f): %.3e\n", face ? "face" : "cell",
+                solver.time(), drift[face]);
+  }
+  EXPECT_LT(drift[1], 1e-12);
+  EXPECT_GT(drift[0], 1e-5);
+}
