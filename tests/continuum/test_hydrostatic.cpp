@@ -92,7 +92,7 @@ Relaxed relax(double dz, double L, double t_end, continuum::FluxScheme flux, boo
   s.model.closures.restitution = 1.0;
   s.model.closures.nu_c = 0.64;
   s.model.flux = flux;
-  if (face_work) s.model.gravity_work = continuum::ModelParams::GravityWork::face;
+  s.model.gravity_work = face_work ? continuum::ModelParams::GravityWork::face : continuum::ModelParams::GravityWork::cell;
   s.model.density_floor = 1e-12;
   s.model.temperature_floor = 1e-12;
   s.model.diffusivity_max = 10;  // caps mu/n and kappa/n in the dilute top (the rest state does not depend on it)
@@ -174,7 +174,8 @@ double total_energy(const continuum::Solver& solver, double g) {
 }
 }  // namespace
 
-// The gravity work (the bug -cont_gravity_work face fixes): with the work taken from the cell's n u_z,
+// The gravity work (the bug -cont_gravity_work face, the default since 2026-12-18, fixes): with the work
+// taken from the cell's n u_z (-cont_gravity_work cell, the form before),
 // a flux with dissipation on the density (Rusanov, MUSCL-Rusanov: the default muscl_z across z faces)
 // moves mass by its face fluxes but charges gravity's work by the cells' momenta, so a stratified layer
 // gains or loses energy that no physics supplies: the elastic column above heated by 4 % in T per 100
@@ -189,7 +190,7 @@ TEST(Hydrostatic, FaceGravityWorkConservesEnergyWithPotential) {
     auto s = box_settings({1, 1, int(L / dz)}, {1, 1, dz}, true);
     s.model.closures.restitution = 1.0;
     s.model.flux = continuum::FluxScheme::muscl_z;
-    if (face) s.model.gravity_work = continuum::ModelParams::GravityWork::face;
+    s.model.gravity_work = face ? continuum::ModelParams::GravityWork::face : continuum::ModelParams::GravityWork::cell;
     s.model.diffusivity_max = 10;
     s.gravity = 1.0;
     s.cfl = 0.8;
