@@ -57,7 +57,7 @@ const core::ParamTable& options_table() {
               Range::closed(0, 1))
         .choice("limiter", "mc", {"minmod", "mc", "van_leer", "none"},
                 "slope limiter of -cont_flux muscl (none: unlimited central slopes)")
-        .choice("gravity_work", "face", {"cell", "face"},
+        .choice("gravity_work", "cell", {"cell", "face"},
                 "work of gravity in the energy equation: cell (-g n u_z of the cell) or face (-g times the mean "
                 "mass flux of the cell's z faces: total energy with n g z conserved to round-off)")
         .choice("scheme", "ssp2", {"euler", "ssp2", "ssp3"},

@@ -174,8 +174,8 @@ double total_energy(const continuum::Solver& solver, double g) {
 }
 }  // namespace
 
-// The gravity work (the bug -cont_gravity_work face, the default since 2026-12-18, fixes): with the work
-// taken from the cell's n u_z (-cont_gravity_work cell, the form before),
+// The gravity work (the bug -cont_gravity_work face fixes, at a price: docs/continuum.md): with the work
+// taken from the cell's n u_z (-cont_gravity_work cell, the default),
 // a flux with dissipation on the density (Rusanov, MUSCL-Rusanov: the default muscl_z across z faces)
 // moves mass by its face fluxes but charges gravity's work by the cells' momenta, so a stratified layer
 // gains or loses energy that no physics supplies: the elastic column above heated by 4 % in T per 100

@@ -137,10 +137,10 @@ TEST(Kernel, FastVariantsEqualReferenceBitForBit) {
   }
   for (auto flux : {FluxScheme::central, FluxScheme::muscl_z})
     for (std::array<int, 3> cells : {std::array<int, 3>{7, 5, 24}, std::array<int, 3>{1, 1, 3000}}) {
-      auto s = base(cells, true);  // the former cell-centred gravity work (3-D, and a column of several slabs)
+      auto s = base(cells, true);  // the energy-conserving gravity work (3-D, and a column of several slabs)
       s.model.flux = flux;
-      s.model.gravity_work = continuum::ModelParams::GravityWork::cell;
-      vs.push_back({"cell gravity work, flux " + std::to_string(int(flux)) + " cells " + std::to_string(cells[2]), s});
+      s.model.gravity_work = continuum::ModelParams::GravityWork::face;
+      vs.push_back({"face gravity work, flux " + std::to_string(int(flux)) + " cells " + std::to_string(cells[2]), s});
     }
   {
     auto s = base({1, 1, 3000}, true);  // a column longer than one slab of the kernel

@@ -58,11 +58,12 @@ struct ModelParams {
   double temperature_max = 0;               // T_max [m g sigma]: temperatures above are clipped; <= 0: no clip
   double diffusivity_max = 0;               // D_max [sigma sqrt(g sigma)]; <= 0: no cap
   bool cooling = true;                      // collisional cooling gamma (off only in verification tests)
-  // Work of gravity in the energy equation: `face` (default), -g_eff times the mean of the mass fluxes
-  // through the cell's two z faces, so that the potential energy the mass fluxes move is exactly the work
-  // charged (E + n g z conserved to round-off whatever the flux's dissipation), or `cell` (the form before
-  // 2026-12-18), -g_eff (n u_z) of the cell (docs/continuum.md "Hydrostatic layers and the work of gravity").
-  enum class GravityWork { cell, face } gravity_work = GravityWork::face;
+  // Work of gravity in the energy equation: `cell` (default), -g_eff (n u_z) of the cell, or `face`, -g_eff
+  // times the mean of the mass fluxes through the cell's two z faces, so that the potential energy the
+  // mass fluxes move is exactly the work charged (E + n g z conserved to round-off whatever the flux's
+  // dissipation), at the price of moving energy between the internal and the mechanical parts, which
+  // drives the cold atmosphere's T below 0 (docs/continuum.md "Hydrostatic layers and the work of gravity").
+  enum class GravityWork { cell, face } gravity_work = GravityWork::cell;
 };
 
 // Primitive state of one cell with the floors applied, plus its transport coefficients (capped).
