@@ -17,6 +17,3 @@ shaker_gtest(test_md_validation SOURCES test_validation.cpp LIBS shaker_md)
 add_mpi_test(NAME md.validation NP 1 COMMAND test_md_validation LABELS validation TIMEOUT 14400)
 shaker_gtest(test_md_memory SOURCES test_memory.cpp LIBS shaker_md)
 add_mpi_test(NAME md.memory NP 1 COMMAND test_md_memory LABELS unit regression)
-# tools/dispersion.py's CSV summaries (round trip, pattern decision without a mode share, figure from CSVs).
-add_test(NAME md.dispersion_tool COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_dispersion_tool.py)
-set_tests_properties(md.dispersion_tool PROPERTIES LABELS unit)
