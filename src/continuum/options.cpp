@@ -166,7 +166,8 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
               : l == "none"     ? Limiter::none
                                 : Limiter::mc;
   m.cooling = true;
-  m.gravity_work = c.text("cont_gravity_work") == "face" ? ModelParams::GravityWork::face : ModelParams::GravityWork::cell;
+  m.gravity_work =
+      c.text("cont_gravity_work") == "face" ? ModelParams::GravityWork::face : ModelParams::GravityWork::cell;
   const auto& sc = c.text("cont_scheme");
   s.scheme = sc == "euler" ? Scheme::euler : (sc == "ssp3" ? Scheme::ssp3 : Scheme::ssp2);
   s.gravity = core::gravity;

@@ -608,8 +608,8 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
     m_sum[c].resize(std::size_t(plane) * P);
     sa.R[c] = m_sum[c].data();
   }
-  const SumFn sum = pick_sum(m_variant, act[0], act[1], m_model.cooling,
-                             m_model.gravity_work == ModelParams::GravityWork::face);
+  const SumFn sum =
+      pick_sum(m_variant, act[0], act[1], m_model.cooling, m_model.gravity_work == ModelParams::GravityWork::face);
   const bool one_run = n0 * n1 == 1 && plane == 1;  // the column: a slab is one contiguous run
 
   for (int k0 = kbeg; k0 < kend; k0 += P) {

@@ -92,7 +92,8 @@ Relaxed relax(double dz, double L, double t_end, continuum::FluxScheme flux, boo
   s.model.closures.restitution = 1.0;
   s.model.closures.nu_c = 0.64;
   s.model.flux = flux;
-  s.model.gravity_work = face_work ? continuum::ModelParams::GravityWork::face : continuum::ModelParams::GravityWork::cell;
+  s.model.gravity_work =
+      face_work ? continuum::ModelParams::GravityWork::face : continuum::ModelParams::GravityWork::cell;
   s.model.density_floor = 1e-12;
   s.model.temperature_floor = 1e-12;
   s.model.diffusivity_max = 10;  // caps mu/n and kappa/n in the dilute top (the rest state does not depend on it)
@@ -151,8 +152,9 @@ TEST(Hydrostatic, ElasticColumnRelaxesToTheIsothermalHydrostaticProfile) {
       zigzag = std::max(zigzag, 0.5 * std::fabs((r.n[k] - avg[k]) - (r.n[k + 1] - avg[k + 1])));
     }
     pair_err /= avg[0], zigzag /= avg[0];
-    std::printf("dz %.3f: Tbar %.6f, T spread %.2e, |u_z| max %.2e, pair-averaged n error %.2e, zigzag %.2e = %.3f dz\n",
-                dz, Tbar, (Tmax - Tmin) / Tbar, r.max_speed, pair_err, zigzag, zigzag / dz);
+    std::printf(
+        "dz %.3f: Tbar %.6f, T spread %.2e, |u_z| max %.2e, pair-averaged n error %.2e, zigzag %.2e = %.3f dz\n", dz,
+        Tbar, (Tmax - Tmin) / Tbar, r.max_speed, pair_err, zigzag, zigzag / dz);
     EXPECT_LT((Tmax - Tmin) / Tbar, 1e-5) << dz;
     EXPECT_LT(pair_err, 0.01 * dz * dz) << dz;
     EXPECT_LT(zigzag, 0.06 * dz) << dz;
@@ -198,13 +200,14 @@ TEST(Hydrostatic, FaceGravityWorkConservesEnergyWithPotential) {
     continuum::Solver solver(PETSC_COMM_SELF, s);
     const auto n0 = profile_of_mass(2.0, 1.0, 1.0, L, 1e-3);
     set_field(solver, [&](double, double, double z) {
-      return Prim{n0[std::size_t(std::lround(z / 1e-3))] * (z < 0.5 * L ? 1.1 : 1.0), 0, 0, 0.05 * std::sin(pi * z / L), 1.0};
+      return Prim{n0[std::size_t(std::lround(z / 1e-3))] * (z < 0.5 * L ? 1.1 : 1.0), 0, 0, 0.05 * std::sin(pi * z / L),
+                  1.0};
     });
     const double e0 = total_energy(solver, 1.0);
     for (int n = 0; n < 2000; ++n) solver.step(1e300, Limit::cycle_end);
     drift[face] = std::fabs(total_energy(solver, 1.0) / e0 - 1.0);
-    std::printf("gravity work %s: relative change of E + n g z over 2000 steps (t = %.2f): %.3e\n", face ? "face" : "cell",
-                solver.time(), drift[face]);
+    std::printf("gravity work %s: relative change of E + n g z over 2000 steps (t = %.2f): %.3e\n",
+                face ? "face" : "cell", solver.time(), drift[face]);
   }
   EXPECT_LT(drift[1], 1e-12);
   EXPECT_GT(drift[0], 1e-5);
