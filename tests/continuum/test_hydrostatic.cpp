@@ -83,30 +83,36 @@ struct Relaxed {
   double time = 0;
 };
 
-// An elastic column of mass 2 (N_L = 2) at T = 1 started from its hydrostatic profile with a
-// disturbance (a sound wave, u_z = 0.05 sin(pi z / L), and 10 % more density in the lower half than
-// the profile, T uniform), between adiabatic free-slip walls, run to t_end.
-Relaxed relax(double dz, double L, double t_end, continuum::FluxScheme flux, bool face_work) {
-  const int nz = int(std::lround(L / dz));
-  auto s = box_settings({1, 1, nz}, {1, 1, dz}, true);
+// An elastic column of height L between adiabatic free-slip walls (D_max = 10 caps mu/n and kappa/n
+// in the dilute top; the rest state does not depend on it).
+continuum::SolverSettings column(double dz, double L, continuum::FluxScheme flux, bool face_work) {
+  auto s = box_settings({1, 1, int(std::lround(L / dz))}, {1, 1, dz}, true);
   s.model.closures.restitution = 1.0;
-  s.model.closures.nu_c = 0.64;
   s.model.flux = flux;
   s.model.gravity_work =
       face_work ? continuum::ModelParams::GravityWork::face : continuum::ModelParams::GravityWork::cell;
-  s.model.density_floor = 1e-12;
-  s.model.temperature_floor = 1e-12;
-  s.model.diffusivity_max = 10;  // caps mu/n and kappa/n in the dilute top (the rest state does not depend on it)
+  s.model.diffusivity_max = 10;
   s.gravity = 1.0;
   s.cfl = 0.8;
   s.dt_floor = 0;
-  continuum::Solver solver(PETSC_COMM_SELF, s);
+  return s;
+}
+
+// Mass 2 (N_L = 2) at T = 1, started from its hydrostatic profile with a disturbance: a sound wave,
+// u_z = 0.05 sin(pi z / L), and 10 % more density in the lower half than the profile, T uniform.
+void set_disturbed(continuum::Solver& solver, double L) {
   const double h = 1e-3;
   const auto n0 = profile_of_mass(2.0, 1.0, 1.0, L, h);
   set_field(solver, [&](double, double, double z) {
-    const double nz_ = n0[std::size_t(std::lround(z / h))] * (z < 0.5 * L ? 1.1 : 1.0);
-    return Prim{nz_, 0, 0, 0.05 * std::sin(pi * z / L), 1.0};
+    const double n = n0[std::size_t(std::lround(z / h))] * (z < 0.5 * L ? 1.1 : 1.0);
+    return Prim{n, 0, 0, 0.05 * std::sin(pi * z / L), 1.0};
   });
+}
+
+// The disturbed column run to t_end.
+Relaxed relax(double dz, double L, double t_end, continuum::FluxScheme flux, bool face_work) {
+  continuum::Solver solver(PETSC_COMM_SELF, column(dz, L, flux, face_work));
+  set_disturbed(solver, L);
   while (solver.time() < t_end) solver.step(t_end, Limit::cycle_end);
   Relaxed r;
   r.time = solver.time();
@@ -184,25 +190,13 @@ double total_energy(const continuum::Solver& solver, double g) {
 // time units at Δz = 0.25 (muscl_z). With the work from the mean mass flux of the cell's z faces, E + n g z
 // is conserved to round-off (every RK stage is a sum of face-flux differences and these sources).
 // 2000 steps of the disturbed elastic column, muscl_z: face work conserves to 1e-12 relative (round-off
-// of ~2000 steps of sums over 128 cells); the cell work drifts by more than 1e-5 (measured ~1e-3).
+// of ~2000 steps of sums over 128 cells); the cell work drifts by more than 1e-5 (measured 5.7e-5).
 TEST(Hydrostatic, FaceGravityWorkConservesEnergyWithPotential) {
   double drift[2] = {0, 0};
   for (int face = 0; face < 2; ++face) {
-    const double dz = 0.125, L = 16;
-    auto s = box_settings({1, 1, int(L / dz)}, {1, 1, dz}, true);
-    s.model.closures.restitution = 1.0;
-    s.model.flux = continuum::FluxScheme::muscl_z;
-    s.model.gravity_work = face ? continuum::ModelParams::GravityWork::face : continuum::ModelParams::GravityWork::cell;
-    s.model.diffusivity_max = 10;
-    s.gravity = 1.0;
-    s.cfl = 0.8;
-    s.dt_floor = 0;
-    continuum::Solver solver(PETSC_COMM_SELF, s);
-    const auto n0 = profile_of_mass(2.0, 1.0, 1.0, L, 1e-3);
-    set_field(solver, [&](double, double, double z) {
-      return Prim{n0[std::size_t(std::lround(z / 1e-3))] * (z < 0.5 * L ? 1.1 : 1.0), 0, 0, 0.05 * std::sin(pi * z / L),
-                  1.0};
-    });
+    const double L = 16;
+    continuum::Solver solver(PETSC_COMM_SELF, column(0.125, L, continuum::FluxScheme::muscl_z, face == 1));
+    set_disturbed(solver, L);
     const double e0 = total_energy(solver, 1.0);
     for (int n = 0; n < 2000; ++n) solver.step(1e300, Limit::cycle_end);
     drift[face] = std::fabs(total_energy(solver, 1.0) / e0 - 1.0);
