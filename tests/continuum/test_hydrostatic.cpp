@@ -13,63 +13,22 @@
 #include <vector>
 
 #include "solver_fixtures.hpp"
+#include "support/hydrostatic.hpp"
 
 using namespace cont_test;
 using continuum::Limit;
+using test_support::profile_of_mass;
+using test_support::simpson;
 
 namespace {
-constexpr double pi = 3.14159265358979323846;
-
-double pressure(double n, double T) {  // elastic Enskog-CS pressure (physics.md A.3 with e = 1)
-  const double nu = pi * n / 6.0;
-  const double g0 = (1.0 - 0.5 * nu) / std::pow(1.0 - nu, 3);
-  return n * T * (1.0 + 4.0 * nu * g0);
-}
-
-// n(z) on [0, L] with n(0) = n0: dn/dz = -n g / (dp/dn)_T, RK4 with step h; returns samples at z = i h.
-std::vector<double> profile(double n0, double T, double g, double L, double h) {
-  auto rate = [&](double n) {
-    const double dn = 1e-6 * n;
-    const double dpdn = (pressure(n + dn, T) - pressure(n - dn, T)) / (2 * dn);
-    return -n * g / dpdn;
-  };
-  const int m = int(std::lround(L / h));
-  std::vector<double> n(m + 1);
-  n[0] = n0;
-  for (int i = 0; i < m; ++i) {
-    const double k1 = rate(n[i]), k2 = rate(n[i] + 0.5 * h * k1), k3 = rate(n[i] + 0.5 * h * k2),
-                 k4 = rate(n[i] + h * k3);
-    n[i + 1] = n[i] + h * (k1 + 2 * k2 + 2 * k3 + k4) / 6.0;
-  }
-  return n;
-}
-
-double simpson(const std::vector<double>& f, double h, int i0, int i1) {  // over samples i0..i1 (even count)
-  double s = f[i0] + f[i1];
-  for (int i = i0 + 1; i < i1; ++i) s += (i - i0) % 2 ? 4 * f[i] : 2 * f[i];
-  return s * h / 3.0;
-}
-
-// The hydrostatic profile of mass M (per unit area) on [0, L] at temperature T: n(0) by bisection.
-std::vector<double> profile_of_mass(double M, double T, double g, double L, double h) {
-  double lo = 1e-6, hi = 0.9 * 6.0 / pi * 0.49;  // nu(0) below freezing (the CS branch)
-  for (int it = 0; it < 100; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    const auto n = profile(mid, T, g, L, h);
-    (simpson(n, h, 0, int(n.size()) - 1) < M ? lo : hi) = mid;
-  }
-  return profile(0.5 * (lo + hi), T, g, L, h);
-}
-
+constexpr double pi = test_support::hs_pi;
 }  // namespace
 
 // The independent integrator against validation.md A8's [NUM] table (LDA, T = 1, N_L = 2; 5 digits).
 TEST(Hydrostatic, ProfileIntegratorMatchesTheTable) {
   const double h = 1e-3, L = 30;
   const auto n = profile_of_mass(2.0, 1.0, 1.0, L, h);
-  std::vector<double> zn(n.size());
-  for (std::size_t i = 0; i < n.size(); ++i) zn[i] = double(i) * h * n[i];
-  const double zcm = simpson(zn, h, 0, int(n.size()) - 1) / 2.0 + 0.5;  // from the plate: + sigma/2
+  const double zcm = test_support::centre_of_mass(n, h) + 0.5;  // from the plate: + sigma/2
   std::printf("phi(0) = %.5f (table 0.28500), z_cm = %.4f (table 2.9589)\n", pi * n[0] / 6, zcm);
   EXPECT_NEAR(pi * n[0] / 6, 0.28500, 1e-5);  // the table's last digit
   EXPECT_NEAR(zcm, 2.9589, 1e-4);

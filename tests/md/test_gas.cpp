@@ -8,6 +8,7 @@
 
 #include "md/engine.hpp"
 #include "md/initial_state.hpp"
+#include "support/hydrostatic.hpp"
 
 namespace {
 
@@ -82,6 +83,68 @@ TEST(MdGas, ElasticLayerOverStaticPlateConservesEnergy) {
   EXPECT_EQ(k.overlaps, 0u);
   EXPECT_EQ(k.below_plate, 0u);
   EXPECT_EQ(k.wrong_cell, 0u);
+}
+
+TEST(MdGas, ElasticLayerOverStaticPlateFollowsTheHydrostaticProfile) {
+  // A8 (the MD side of the bridge with the continuum's B6(a)): e = e_w = 1, static plate, N_L = 2 layers
+  // (200 grains on 10 x 10), the energy set for T = 5 and T = 20 m g sigma (E/N = 3T/2 + z_cm of the
+  // local-density profile at that T). Time averages over 4000 time units after 200 of equilibration
+  // (sampled every time unit; 1.4e5 and 7e4 plate collisions):
+  //  * contact theorem n(sigma/2+) T = N_L m g / sigma^2 with the contact density from the plate collision
+  //    rate, rate/A = n_c sqrt(T / 2 pi) (Maxwellian impacts): exact in equilibrium; 1 % allows the
+  //    statistics (0.3-0.4 %) and the O(1/N) microcanonical correction (measured -0.6 %, 0.0 %);
+  //  * z_cm against the local-density (Carnahan-Starling hydrostatic) profile at the measured T, integrated
+  //    independently (tests/support/hydrostatic.hpp; it gives validation.md's 7.3189 at T = 5): at T = 5
+  //    within validation.md's 2 % (measured -1.8 %: the LDA leaves out the hard wall's adsorption, n_c =
+  //    N_L g / T = 0.4 against the LDA's 0.24 at the plate, so the layer sits lower), at T = 20, where the
+  //    layer is dilute, within 1 % (measured +0.36 %; the statistical error there is ~0.2 %: the
+  //    tall layer's heights decorrelate over flights of ~6 time units);
+  //  * T stays the initial energy's (elastic: conserved), within the LDA's error in z_cm.
+  struct Case {
+    double T, lz, tol;
+  };
+  for (const Case k : {Case{5.0, 80.0, 0.02}, Case{20.0, 300.0, 0.01}}) {
+    md::EngineConfig c;
+    c.lx = c.ly = 10;
+    c.lz = k.lz;  // e^-16 of the density at the ceiling: it changes z_cm by < 1e-5
+    c.plate = md::Plate(md::PlateMotion::fixed, 0, 1, 0.0);
+    c.pair = md::Restitution{md::RestitutionLaw::constant, 1.0};
+    c.wall = c.pair;
+    const int n = 200;
+    const double h = 1e-3;
+    auto lda = [&](double T) {
+      return test_support::centre_of_mass(test_support::profile_of_mass(2.0, T, 1.0, k.lz, h), h) + 0.5;
+    };
+    md::InitialState s = md::loose_packing(10, 10, n, 0.6, 1.0, 11);
+    double ke = 0, pe = 0;
+    for (int i = 0; i < n; ++i)
+      ke += 0.5 * (s.v[i].x * s.v[i].x + s.v[i].y * s.v[i].y + s.v[i].z * s.v[i].z), pe += s.r[i].z;
+    const double scale = std::sqrt((n * (1.5 * k.T + lda(k.T)) - pe) / ke);
+    for (auto& v : s.v) v = scale * v;
+    md::Engine e(c);
+    e.set_particles(s.r, s.v, 0.0);
+    e.start(0.0);
+    e.advance_to(200.0);
+    const std::uint64_t p0 = e.counters().plate;
+    double zsum = 0, Tsum = 0;
+    const int samples = 4000;
+    for (int i = 1; i <= samples; ++i) {
+      const double t = 200.0 + i;
+      e.advance_to(t);
+      zsum += e.potential_energy(t) / n;
+      Tsum += 2 * e.kinetic_energy(t) / (3 * n);
+    }
+    const double zcm = zsum / samples, T = Tsum / samples;
+    const double rate = static_cast<double>(e.counters().plate - p0) / (100.0 * samples);
+    const double contact = rate * std::sqrt(2 * std::numbers::pi / T) * T;  // n_c T
+    const double z_lda = lda(T);
+    std::printf("T = %.4f, plate collisions %llu: n_c T = %.4f (N_L g = 2), z_cm = %.4f (LDA at this T %.4f)\n", T,
+                static_cast<unsigned long long>(e.counters().plate - p0), contact, zcm, z_lda);
+    EXPECT_NEAR(contact / 2.0, 1.0, 0.01) << k.T;
+    EXPECT_NEAR(zcm / z_lda, 1.0, k.tol) << k.T;
+    EXPECT_NEAR(T / k.T, 1.0, 0.05) << k.T;
+    EXPECT_EQ(e.check_state(e.now()).overlaps, 0u);
+  }
 }
 
 TEST(MdGas, EnskogCollisionRateAndPressure) {
