@@ -1,10 +1,15 @@
 // Elastic and inelastic hard-sphere gas in a periodic box without gravity (validation.md A2, A3, A4),
-// and an elastic layer over a static plate (A2b). Sizes are chosen to run in seconds; the tolerances are
+// an elastic layer over a static plate (A2b) and in equilibrium (A8), and the three-particle inelastic
+// collapse (A9). Sizes are chosen to run in seconds; the tolerances are
 // those of validation.md and are justified next to each check.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "md/engine.hpp"
 #include "md/initial_state.hpp"
@@ -145,6 +150,67 @@ TEST(MdGas, ElasticLayerOverStaticPlateFollowsTheHydrostaticProfile) {
     EXPECT_NEAR(T / k.T, 1.0, 0.05) << k.T;
     EXPECT_EQ(e.check_state(e.now()).overlaps, 0u);
   }
+}
+
+TEST(MdGas, ThreeParticleInelasticCollapseAndTheTCCure) {
+  // A9 (McNamara & Young 1992): three particles on a line, the middle one at rest and the outer two
+  // approaching it, collapse -- infinitely many collisions in a finite time -- if e < 7 - 4 sqrt(3) =
+  // 0.0718, and separate after finitely many collisions above. Here the line is the x axis of a periodic
+  // 200 x 4 x 4 box without gravity (collinear motion stays collinear: a 1-D system); gaps of 1 and 1.3
+  // sigma, outer speeds +-1, so the collisions come at distinct times from t = 1 on.
+  //  * e = 0.05 and 0.07, just below the threshold: the collision times accumulate at a finite time
+  //    (measured 815 and 633 collisions, the last 100 within 1e-12 of each other, double precision ending
+  //    the sequence) and the three are left at rest together;
+  //  * e = 0.075, just above, and 0.10: finitely many collisions (measured 17 and 6), then the outer two
+  //    recede and nothing more happens;
+  //  * e = 0.05 with the TC rule (t_c = 1e-5, validation.md's cure): collisions within t_c of a particle's
+  //    previous one are elastic, the collapse is cut off (measured 10 collisions) and the three separate.
+  struct Outcome {
+    std::vector<double> times;  // of the pair collisions
+    double v[3];                // final speeds, sorted by position
+  };
+  auto line = [](double e, double tc) {
+    md::EngineConfig c = gas_config(4.0, e);
+    c.lx = 200;
+    c.tc = tc;
+    md::Engine eng(c);
+    const std::vector<md::Vec3> r = {{98.0, 2, 2}, {100.0, 2, 2}, {102.3, 2, 2}};
+    const std::vector<md::Vec3> v = {{1.0, 0, 0}, {0.0, 0, 0}, {-1.0, 0, 0}};
+    eng.set_particles(r, v, 0.0);
+    eng.start(0.0);
+    Outcome o{};
+    while (eng.now() < 20.0 && o.times.size() < 100000) {  // a bound, in case of an endless sequence
+      const std::uint64_t before = eng.counters().pair;
+      const double t_before = eng.now();
+      eng.step(1);
+      for (std::uint64_t k = before; k < eng.counters().pair; ++k) o.times.push_back(eng.now());
+      if (eng.now() == t_before && eng.counters().pair == before) break;  // no event left (at rest)
+    }
+    const double t_end = std::max(20.0, eng.now());
+    eng.advance_to(t_end);
+    std::vector<std::pair<double, double>> xv;
+    for (std::size_t i = 0; i < 3; ++i) xv.emplace_back(eng.position(i, t_end).x, eng.velocity(i, t_end).x);
+    std::sort(xv.begin(), xv.end());
+    for (int i = 0; i < 3; ++i) o.v[i] = xv[i].second;
+    std::printf("e = %.3f, t_c = %g: %zu collisions, the last at t = %.15f; speeds %.3g %.3g %.3g\n", e, tc,
+                o.times.size(), o.times.empty() ? 0.0 : o.times.back(), o.v[0], o.v[1], o.v[2]);
+    return o;
+  };
+  for (double e : {0.05, 0.07}) {
+    const Outcome o = line(e, 0.0);
+    ASSERT_GT(o.times.size(), 200u) << e;
+    EXPECT_LT(o.times.back() - o.times[o.times.size() - 100], 1e-12) << e;
+    EXPECT_LT(o.times.back(), 2.0) << e;
+    for (double v : o.v) EXPECT_LT(std::fabs(v), 1e-12) << e;
+  }
+  for (double e : {0.075, 0.10}) {
+    const Outcome o = line(e, 0.0);
+    EXPECT_LT(o.times.size(), 50u) << e;
+    EXPECT_GT(o.v[2] - o.v[0], 0.0) << e;
+  }
+  const Outcome o = line(0.05, 1e-5);
+  EXPECT_LT(o.times.size(), 50u);
+  EXPECT_GT(o.v[2] - o.v[0], 1e-4);
 }
 
 TEST(MdGas, EnskogCollisionRateAndPressure) {
