@@ -19,7 +19,8 @@ then goes next to the first CSV, or to --png. An empty mode share (a summary tha
 the pattern decision to <psi^2> alone.
 
   tools/dispersion.py runs/dispersion [runs/dispersion-cont ...] [--field zcm] [--no-plot] [--png FILE]
-  tools/dispersion.py docs/data/dispersion-md.csv docs/data/dispersion-continuum.csv --png docs/img/dispersion.png
+  tools/dispersion.py docs/data/dispersion-md-2026-12-13.csv docs/data/dispersion-continuum-nut0.60.csv \
+      --png docs/img/dispersion.png
 """
 import argparse
 import glob
