@@ -39,7 +39,6 @@ namespace {
 struct Relaxed {
   std::vector<double> n, T;  // cell values at the end
   double max_speed = 0;      // largest |u_z| at the end
-  double time = 0;
 };
 
 // An elastic column of height L between adiabatic free-slip walls (D_max = 10 caps mu/n and kappa/n
@@ -74,7 +73,6 @@ Relaxed relax(double dz, double L, double t_end, continuum::FluxScheme flux, boo
   set_disturbed(solver, L);
   while (solver.time() < t_end) solver.step(t_end, Limit::cycle_end);
   Relaxed r;
-  r.time = solver.time();
   for_owned(solver, [&](int, int, int, const double* U) {
     const double n = U[0], uz = U[3] / n;
     r.n.push_back(n);

@@ -34,10 +34,6 @@ void run_collisions(md::Engine& e, std::uint64_t collisions) {
   while (e.counters().pair < target) e.step(std::min<std::uint64_t>(1000, target - e.counters().pair));
 }
 
-double carnahan_starling_g0(double phi) {
-  return (1 - phi / 2) / std::pow(1 - phi, 3);
-}
-
 }  // namespace
 
 TEST(MdGas, ElasticConservesEnergyAndMomentum) {
@@ -233,7 +229,7 @@ TEST(MdGas, EnskogCollisionRateAndPressure) {
     const double n = 2048, T = 2 * e.kinetic_energy(t1) / (3 * n);
     const double rate = 2.0 * static_cast<double>(e.counters().pair - c0) / (n * (t1 - t0));
     const double Z = 1 + (e.tally().pair_virial - v0) / (3 * n * T * (t1 - t0));
-    const double g0 = carnahan_starling_g0(phi);
+    const double g0 = test_support::carnahan_starling_g0(phi);
     const double rate_enskog = 24 * phi * g0 / std::sqrt(std::numbers::pi) * std::sqrt(T);
     const double Z_cs = (1 + phi + phi * phi - phi * phi * phi) / std::pow(1 - phi, 3);
     EXPECT_NEAR(rate / rate_enskog, 1.0, 0.01) << "phi = " << phi;

@@ -11,10 +11,14 @@ namespace test_support {
 
 inline constexpr double hs_pi = 3.14159265358979323846;
 
+// Carnahan-Starling contact value of the pair distribution at solid fraction nu.
+inline double carnahan_starling_g0(double nu) {
+  return (1.0 - 0.5 * nu) / std::pow(1.0 - nu, 3);
+}
+
 inline double cs_pressure(double n, double T) {  // elastic Enskog-CS pressure (physics.md A.3 with e = 1)
   const double nu = hs_pi * n / 6.0;
-  const double g0 = (1.0 - 0.5 * nu) / std::pow(1.0 - nu, 3);
-  return n * T * (1.0 + 4.0 * nu * g0);
+  return n * T * (1.0 + 4.0 * nu * carnahan_starling_g0(nu));
 }
 
 // n(z) on [0, L] with n(0) = n0: dn/dz = -n g / (dp/dn)_T, RK4 with step h; returns samples at z = i h.
