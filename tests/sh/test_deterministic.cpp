@@ -1,5 +1,5 @@
 // F = 0: linear growth rates, mean-field stripes against an independent Galerkin/Newton solve, and the
-// Lyapunov functional (validation.md §C1, §C2, §C5).
+// Lyapunov functional, the approach to saturation (validation.md §C1, §C2, §C3, §C5).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -390,6 +390,48 @@ TEST(ShDeterministic, ZigzagInstabilityGrowsAtTheFloquetRate) {
           EXPECT_LT(got, 0.0) << "zigzag growth at k > 1, l = " << l;
         }
       }
+    }
+  }
+}
+
+TEST(ShDeterministic, StripesApproachSaturationAlongTheAmplitudeEquation) {
+  // validation.md C3: a single mode at k = 1 (two wavelengths in the box: its linear rate is exactly
+  // eps) obeys, to O(eps) relative, dA/dt = eps A - (3/4) A^3, i.e.
+  //   A(t)^2 = A_inf^2 / [1 + (A_inf^2 / A0^2 - 1) e^{-2 eps t}],  A_inf^2 = 4 eps / 3,
+  // with A^2 = 2 <psi^2>; eps = 0.05, A0 = 1e-2 (the midpoint of the sigmoid at t ~ 52), the worst
+  // relative error of A^2 at t = 10, 20, ..., 200. Measured: etd2 4.7e-4 (dt = 0.5) and 2.6e-4 (0.05),
+  // the latter the amplitude equation's own error (the third harmonic's feedback); etd1 1.40e-2 and
+  // 1.44e-3, semi_implicit 6.0e-2 and 5.8e-3: first order in dt (the cubic is explicit, and the
+  // semi-implicit factor 1/(1 - eps dt) is not e^{eps dt}). So: validation.md's 1 % for etd2 at both
+  // steps and for every scheme at dt = 0.05, and the first-order schemes' error falling 10x with dt
+  // (ratio within [6, 15]): a wrong nonlinear step or a timing error of one step breaks one of them.
+  const double eps = 0.05, a0 = 1e-2, ainf2 = 4 * eps / 3;
+  for (Scheme scheme : {Scheme::etd1, Scheme::etd2, Scheme::semi_implicit}) {
+    double err[2];
+    const double dts[2] = {0.5, 0.05};
+    for (int d = 0; d < 2; ++d) {
+      const double dt = dts[d];
+      sh::Solver s(MPI_COMM_WORLD, shtest::settings(shtest::two_wavelengths(), eps, 0.0, dt, scheme));
+      s.set_stripes(a0, 2);
+      double worst = 0;
+      const std::int64_t per = std::llround(10 / dt);
+      for (int k = 1; k <= 20; ++k) {
+        s.run(per);
+        const double t = s.time();
+        const double expect = ainf2 / (1 + (ainf2 / (a0 * a0) - 1) * std::exp(-2 * eps * t));
+        worst = std::max(worst, std::fabs(2 * shtest::psi2_parseval(s) / expect - 1));
+      }
+      err[d] = worst;
+      if (testsupport::rank() == 0)
+        std::printf("C3 %s dt %.2f: worst relative error of A^2 over t = 10..200: %.3e\n",
+                    sh::scheme_name(scheme).c_str(), dt, worst);
+    }
+    EXPECT_LT(err[1], 0.01) << sh::scheme_name(scheme);
+    if (scheme == Scheme::etd2) {
+      EXPECT_LT(err[0], 0.01);
+    } else {
+      EXPECT_GT(err[0] / err[1], 6.0) << sh::scheme_name(scheme);
+      EXPECT_LT(err[0] / err[1], 15.0) << sh::scheme_name(scheme);
     }
   }
 }
