@@ -1,7 +1,7 @@
-// Long checks (ctest label validation, -DSHAKER_VALIDATION=ON): the hard-case sweep and the sensitivity
-// of the resting-contact rules. MD_SWEEP_CYCLES shortens the sweep for a manual look, MD_SWEEP_GAMMAS and
-// MD_SWEEP_FSTARS (space-separated values) select part of it, MD_V_REST and MD_TC override the resting
-// rules of the sweep (for a manual look at their cost).
+// Long checks (ctest label validation, -DSHAKER_VALIDATION=ON): the hard-case sweep, the sensitivity
+// of the resting-contact rules, and 10^8 events of a dense elastic gas (validation.md A10.1). MD_SWEEP_CYCLES shortens
+// the sweep for a manual look, MD_SWEEP_GAMMAS and MD_SWEEP_FSTARS (space-separated values) select part of it,
+// MD_V_REST and MD_TC override the resting rules of the sweep (for a manual look at their cost).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -206,4 +206,60 @@ TEST(MdValidation, RestingRulesChangeNoObservableBeyondTolerance) {
     std::printf("rules %g/%g/%g vs 1e-3/1e-5/1e-2: collisions %.4g +- %.2g vs %.4g +- %.2g (not asserted)\n", vr, tc,
                 vf, y.mean, y.se, x.mean, x.se);
   }
+}
+
+TEST(MdValidation, DenseElasticGasRunsTenToTheEightEventsWithoutOverlapOrZeroTimeLoop) {
+  // validation.md A10.1 (the round-off trap of Bannerman et al. 2014): after every event a pair sits at
+  // |r| = sigma (1 +- 1e-16); a code that predicts a new collision of a receding pair, or repairs
+  // overlaps by moving particles, either lets pairs tunnel or loops on zero-time collisions. Dense
+  // elastic gas, phi = 0.45 (the dense fluid just below freezing), N = 2048, no gravity, periodic, 10^8
+  // events in blocks of 10^6. Every block: no overlap deeper than 1e-10 sigma (check_state over all
+  // pairs in neighbouring cells), time advanced, and the pair-collision rate per unit time within 5 % of
+  // the run's mean (a zero-time loop would multiply it; measured 1.0 %, the first block holding the
+  // melting of the fcc start); at the end energy conserved to 1e-9 relative (round-off random walk over
+  // 10^8 events: measured 1.1e-11) and no prediction executed late by round-off more than once per 10^4
+  // events (measured: none). Smallest distance measured 1 + 3.3e-15. 3.5 min on one core.
+  md::InitialState s;
+  const double L = md::fcc_gas(8, 0.45, 1.0, 7, s);
+  md::EngineConfig c;
+  c.lx = c.ly = c.lz = L;
+  c.bottom = md::Bottom::periodic;
+  c.gravity = 0;
+  c.ceiling = false;
+  c.pair = md::Restitution{md::RestitutionLaw::constant, 1.0};
+  c.wall = c.pair;
+  md::Engine e(c);
+  e.set_particles(s.r, s.v, 0.0);
+  e.start(0.0);
+  const double E0 = e.kinetic_energy(0.0);
+  const int blocks = 100;
+  std::vector<double> rate;
+  double t_prev = e.now(), min_dist = 1e300;
+  std::uint64_t pair_prev = 0, overlaps = 0, wrong_cell = 0;
+  for (int b = 0; b < blocks; ++b) {
+    const std::uint64_t target = e.counters().total() + 1000000;
+    while (e.counters().total() < target) e.step(std::min<std::uint64_t>(10000, target - e.counters().total()));
+    const double t = e.now();
+    ASSERT_GT(t, t_prev) << "block " << b;
+    rate.push_back(double(e.counters().pair - pair_prev) / (t - t_prev));
+    const md::StateCheck sc = e.check_state(t);
+    overlaps += sc.overlaps, wrong_cell += sc.wrong_cell;
+    min_dist = std::min(min_dist, sc.min_distance);
+    t_prev = t, pair_prev = e.counters().pair;
+  }
+  const double E1 = e.kinetic_energy(e.now());
+  double mean = 0, worst = 0;
+  for (double r : rate) mean += r / blocks;
+  for (double r : rate) worst = std::max(worst, std::fabs(r / mean - 1));
+  std::printf(
+      "A10.1: %llu events (%llu pair), t = %.1f, smallest distance %.17g, overlaps %llu, energy change %.2e, "
+      "block rates within %.2e of the mean, clamped %llu\n",
+      (unsigned long long)e.counters().total(), (unsigned long long)e.counters().pair, e.now(), min_dist,
+      (unsigned long long)overlaps, std::fabs(E1 / E0 - 1), worst, (unsigned long long)e.counters().clamped);
+  EXPECT_EQ(overlaps, 0u);
+  EXPECT_EQ(wrong_cell, 0u);
+  EXPECT_GT(min_dist, 1 - 1e-10);
+  EXPECT_LT(worst, 0.05);
+  EXPECT_LT(std::fabs(E1 / E0 - 1), 1e-9);
+  EXPECT_LT(double(e.counters().clamped), 1e-4 * double(e.counters().total()));
 }
