@@ -60,6 +60,9 @@ const core::ParamTable& options_table() {
         .choice("gravity_work", "cell", {"cell", "face"},
                 "work of gravity in the energy equation: cell (-g n u_z of the cell) or face (-g times the mean "
                 "mass flux of the cell's z faces: total energy with n g z conserved to round-off)")
+        .boolean("hydrostatic_reconstruction", false,
+                 "well-balanced z faces of the MUSCL fluxes: pressure reconstructed as the discrete hydrostatic "
+                 "profile plus limited deviations, density from it (a layer at rest stays at rest)")
         .choice("scheme", "ssp2", {"euler", "ssp2", "ssp3"},
                 "explicit time scheme: forward Euler (the paper's first order), SSP RK2 (Heun), SSP RK(4,3)")
         .real("cfl", 0.8, "1", "factor C of the advective, viscous and conductive step limits", Range::left_open(0, 10))
@@ -168,6 +171,7 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   m.cooling = true;
   m.gravity_work =
       c.text("cont_gravity_work") == "face" ? ModelParams::GravityWork::face : ModelParams::GravityWork::cell;
+  m.hydrostatic_reconstruction = c.boolean("cont_hydrostatic_reconstruction");
   const auto& sc = c.text("cont_scheme");
   s.scheme = sc == "euler" ? Scheme::euler : (sc == "ssp3" ? Scheme::ssp3 : Scheme::ssp2);
   s.gravity = core::gravity;

@@ -74,11 +74,15 @@ struct FaceArgs {
   std::ptrdiff_t in_off = 0;
   bool plate = false;
   double e_wall = 0;
+  // -cont_hydrostatic_reconstruction (z faces): g_eff dz, and at a wall plane which side is the ghost
+  // (-1: the plate, the face's lower side; +1: the ceiling, the upper side; 0: no wall).
+  double gdz = 0;
+  int mirror = 0;
 };
 
 // Face fluxes of direction D for the faces whose upper cell has index R0 + t, t < len, in the work
 // window (the ghosted layout, offset to the window's first plane), written at slab-relative index f0 + t.
-template <int D, Inviscid I, Limiter Lim, bool Wall>
+template <int D, Inviscid I, Limiter Lim, bool Wall, bool WB>
 CONT_INLINE void face_run(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f0, std::ptrdiff_t len) {
   constexpr int E1 = (D + 1) % 3, E2 = (D + 2) % 3;
   const double* __restrict n = a.w.n;
@@ -103,6 +107,8 @@ CONT_INLINE void face_run(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f
   const std::ptrdiff_t in_off = a.in_off;
   const bool plate = a.plate;
   const double e_wall = a.e_wall;
+  const double gdz = a.gdz;
+  const int mirror = a.mirror;
 
 #pragma GCC ivdep
   for (std::ptrdiff_t t = 0; t < len; ++t) {
@@ -179,8 +185,17 @@ CONT_INLINE void face_run(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f
       const double zl = left<Lim>(uz, LL, L, R), zr = right<Lim>(uz, L, R, RR);
       const double tl = left<Lim>(T, LL, L, R), tr = right<Lim>(T, L, R, RR);
       // Wave speeds from the cells (local Lax-Friedrichs), pressures from the reconstructed states.
-      const FaceState sl = face_state(nl, xl, yl, zl, tl, cl, cs[L]);
-      const FaceState sr = face_state(nr, xr, yr, zr, tr, cl, cs[R]);
+      FaceState sl = face_state(nl, xl, yl, zl, tl, cl, cs[L]);
+      FaceState sr = face_state(nr, xr, yr, zr, tr, cl, cs[R]);
+      if constexpr (WB) {  // the reference's well-balanced z faces, the same operations in the same order
+        auto sl_fn = [](double x, double y) { return slope<Lim>(x, y); };
+        const double pl = hydrostatic_face_pressure<1>(p[L], n[L], p[R], n[R], p[LL], n[LL], gdz, sl_fn);
+        const double pr = hydrostatic_face_pressure<-1>(p[R], n[R], p[L], n[L], p[RR], n[RR], gdz, sl_fn);
+        sl = hydrostatic_state(sl, pl, p[L], n[L], gdz, cl);
+        sr = hydrostatic_state(sr, pr, p[R], n[R], gdz, cl);
+        if (mirror < 0) mirror_density(sl, sr);
+        if (mirror > 0) mirror_density(sr, sl);
+      }
       rusanov_flux(sl, sr, D, Ff);
     }
     // Viscous stress and its work.
@@ -354,9 +369,9 @@ using SumFn = void (*)(const SumArgs&, std::ptrdiff_t, std::ptrdiff_t, std::ptrd
 
 // The three clones of every loop: baseline ISA, AVX2, AVX-512.
 #define CONT_CLONES(SUFFIX, TARGET)                                                                         \
-  template <int D, Inviscid I, Limiter Lim, bool Wall>                                                      \
+  template <int D, Inviscid I, Limiter Lim, bool Wall, bool WB>                                             \
   TARGET void faces_##SUFFIX(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f0, std::ptrdiff_t len) { \
-    face_run<D, I, Lim, Wall>(a, R0, f0, len);                                                              \
+    face_run<D, I, Lim, Wall, WB>(a, R0, f0, len);                                                          \
   }                                                                                                         \
   template <bool NeedC>                                                                                     \
   TARGET void prims_##SUFFIX(const PrimArgs& a, std::ptrdiff_t begin, std::ptrdiff_t count) {               \
@@ -371,16 +386,32 @@ CONT_CLONES(portable, )
 CONT_CLONES(avx2, __attribute__((target("avx2"))))
 CONT_CLONES(avx512, __attribute__((target("avx512f"))))
 
-template <int D, Inviscid I, Limiter Lim, bool Wall>
+template <int D, Inviscid I, Limiter Lim, bool Wall, bool WB = false>
 FaceFn pick_face(RhsVariant v) {
   switch (v) {
     case RhsVariant::avx2:
-      return &faces_avx2<D, I, Lim, Wall>;
+      return &faces_avx2<D, I, Lim, Wall, WB>;
     case RhsVariant::avx512:
-      return &faces_avx512<D, I, Lim, Wall>;
+      return &faces_avx512<D, I, Lim, Wall, WB>;
     default:
-      return &faces_portable<D, I, Lim, Wall>;
+      return &faces_portable<D, I, Lim, Wall, WB>;
   }
+}
+
+// The well-balanced MUSCL z faces (-cont_hydrostatic_reconstruction), one instance per limiter.
+template <bool Wall>
+FaceFn pick_hydrostatic_face(RhsVariant v, Limiter lim) {
+  switch (lim) {
+    case Limiter::minmod:
+      return pick_face<2, Inviscid::muscl, Limiter::minmod, Wall, true>(v);
+    case Limiter::van_leer:
+      return pick_face<2, Inviscid::muscl, Limiter::van_leer, Wall, true>(v);
+    case Limiter::none:
+      return pick_face<2, Inviscid::muscl, Limiter::none, Wall, true>(v);
+    case Limiter::mc:
+      break;
+  }
+  return pick_face<2, Inviscid::muscl, Limiter::mc, Wall, true>(v);
 }
 
 template <int D, bool Wall>
@@ -410,7 +441,9 @@ FaceFn pick_face(RhsVariant v, Inviscid I, Limiter lim) {
   return pick_face<D, Inviscid::muscl, Limiter::mc, Wall>(v);
 }
 
-FaceFn pick_face(RhsVariant v, int D, bool wall, Inviscid I, Limiter lim) {
+FaceFn pick_face(RhsVariant v, int D, bool wall, Inviscid I, Limiter lim, bool hydrostatic) {
+  if (D == 2 && hydrostatic && I == Inviscid::muscl)
+    return wall ? pick_hydrostatic_face<true>(v, lim) : pick_hydrostatic_face<false>(v, lim);
   if (D == 0) return pick_face<0, false>(v, I, lim);
   if (D == 1) return pick_face<1, false>(v, I, lim);
   return wall ? pick_face<2, true>(v, I, lim) : pick_face<2, false>(v, I, lim);
@@ -587,12 +620,16 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
         scheme == FluxScheme::central
             ? (a.k2 > 0 ? Inviscid::central_shock : (a.eps4 > 0 ? Inviscid::central_dissipation : Inviscid::central))
             : (scheme == FluxScheme::rusanov ? Inviscid::rusanov : Inviscid::muscl);
-    face[D] = pick_face(m_variant, D, false, inv, m_model.limiter);
-    if (D == 2) wall_face = pick_face(m_variant, 2, true, inv, m_model.limiter);
+    const bool hydrostatic = D == 2 && m_model.hydrostatic_reconstruction;
+    face[D] = pick_face(m_variant, D, false, inv, m_model.limiter, hydrostatic);
+    if (D == 2) wall_face = pick_face(m_variant, 2, true, inv, m_model.limiter, hydrostatic);
+    if (D == 2) a.gdz = g_eff * m_model.spacing[2];
   }
   // The inelastic walls' planes use their own instance: the wall loss replaces the heat flux.
   const bool bottom_loss = m_model.walls && m_model.bottom.thermal == ThermalBC::inelastic;
   const bool top_loss = m_model.walls && m_model.top.thermal == ThermalBC::inelastic;
+  // The well-balanced z faces treat the wall planes apart too (the ghost side takes the inside's density).
+  const bool wb_walls = m_model.walls && m_model.hydrostatic_reconstruction;
 
   SumArgs sa{};
   for (int d = 0; d < 3; ++d) {
@@ -632,21 +669,25 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
       fn(fa[2], R0 - wb, R0 - base, R1 - R0);
     };
     int ka = kf0, kb = k1;
-    if (ka == 0 && bottom_loss) {
+    if (ka == 0 && (bottom_loss || wb_walls)) {
       fa[2].in_off = 0;  // the gas cell above the plate is the face's upper cell
       fa[2].plate = true;
       fa[2].e_wall = m_model.bottom.restitution;
-      zfaces(0, 0, wall_face);
+      fa[2].mirror = -1;
+      zfaces(0, 0, bottom_loss ? wall_face : face[2]);
+      fa[2].mirror = 0;
       ka = 1;
     }
-    const bool top_here = kb == nzg && top_loss;
+    const bool top_here = kb == nzg && (top_loss || wb_walls);
     if (top_here) --kb;
     zfaces(ka, kb, face[2]);
     if (top_here) {
       fa[2].in_off = -st[2];  // the gas cell below the ceiling
       fa[2].plate = false;
       fa[2].e_wall = m_model.top.restitution;
-      zfaces(nzg, nzg, wall_face);
+      fa[2].mirror = 1;
+      zfaces(nzg, nzg, top_loss ? wall_face : face[2]);
+      fa[2].mirror = 0;
     }
     if (act[0]) {
       const std::ptrdiff_t R0 = gidx(s0, s1, k0), R1 = gidx(s0 + n0, s1 + n1 - 1, k1 - 1) + 1;

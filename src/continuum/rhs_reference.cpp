@@ -46,7 +46,7 @@ void ReferenceRhsKernel::primitives(const Box& box, const double* u) {
 }
 
 template <int D>
-void ReferenceRhsKernel::face_fluxes(const Box& b) {
+void ReferenceRhsKernel::face_fluxes(const Box& b, double g_eff) {
   constexpr int E1 = (D + 1) % 3, E2 = (D + 2) % 3;
   const std::ptrdiff_t sD = b.stride(D), s1 = b.stride(E1), s2 = b.stride(E2);
   const bool a1 = b.active(E1), a2 = b.active(E2);
@@ -170,6 +170,20 @@ void ReferenceRhsKernel::face_fluxes(const Box& b) {
             // Wave speeds from the cells (local Lax-Friedrichs), pressures from the reconstructed states.
             sl = face_state(nl, xl, yl, zl, tl, m_closures, m_c[L]);
             sr = face_state(nr, xr, yr, zr, tr, m_closures, m_c[R]);
+            if (D == 2 && m_model.hydrostatic_reconstruction) {
+              // Well-balanced z faces (flux.hpp): hydrostatic face pressures and the densities that have
+              // them; at a wall the ghost side takes the inside's.
+              const double gdz = g_eff * m_model.spacing[2];
+              auto sl_fn = [lim](double a, double b) { return limited_slope(a, b, lim); };
+              const double pl =
+                  hydrostatic_face_pressure<1>(m_p[L], m_n[L], m_p[R], m_n[R], m_p[LL], m_n[LL], gdz, sl_fn);
+              const double pr =
+                  hydrostatic_face_pressure<-1>(m_p[R], m_n[R], m_p[L], m_n[L], m_p[RR], m_n[RR], gdz, sl_fn);
+              sl = hydrostatic_state(sl, pl, m_p[L], m_n[L], gdz, m_closures);
+              sr = hydrostatic_state(sr, pr, m_p[R], m_n[R], gdz, m_closures);
+              if (wall < 0) mirror_density(sl, sr);
+              if (wall > 0) mirror_density(sr, sl);
+            }
           }
           rusanov_flux(sl, sr, D, Ff);
         }
@@ -192,9 +206,9 @@ void ReferenceRhsKernel::face_fluxes(const Box& b) {
 
 void ReferenceRhsKernel::evaluate(const Box& b, const double* u, double g_eff, double* rhs) {
   primitives(b, u);
-  if (b.active(0)) face_fluxes<0>(b);
-  if (b.active(1)) face_fluxes<1>(b);
-  if (b.active(2)) face_fluxes<2>(b);
+  if (b.active(0)) face_fluxes<0>(b, g_eff);
+  if (b.active(1)) face_fluxes<1>(b, g_eff);
+  if (b.active(2)) face_fluxes<2>(b, g_eff);
   const double id[3] = {1.0 / m_model.spacing[0], 1.0 / m_model.spacing[1], 1.0 / m_model.spacing[2]};
   const bool act[3] = {b.active(0), b.active(1), b.active(2)};
   // Face-array strides (in faces) for each direction's array.
@@ -236,8 +250,8 @@ void ReferenceRhsKernel::evaluate(const Box& b, const double* u, double g_eff, d
       }
 }
 
-template void ReferenceRhsKernel::face_fluxes<0>(const Box&);
-template void ReferenceRhsKernel::face_fluxes<1>(const Box&);
-template void ReferenceRhsKernel::face_fluxes<2>(const Box&);
+template void ReferenceRhsKernel::face_fluxes<0>(const Box&, double);
+template void ReferenceRhsKernel::face_fluxes<1>(const Box&, double);
+template void ReferenceRhsKernel::face_fluxes<2>(const Box&, double);
 
 }  // namespace continuum

@@ -21,7 +21,7 @@ class ReferenceRhsKernel {
  private:
   void primitives(const Box& box, const double* u);
   template <int D>
-  void face_fluxes(const Box& box);
+  void face_fluxes(const Box& box, double g_eff);
 
   ModelParams m_model;
   Closures m_closures;

@@ -43,13 +43,15 @@ struct Relaxed {
 
 // An elastic column of height L between adiabatic free-slip walls (D_max = 10 caps mu/n and kappa/n
 // in the dilute top; the rest state does not depend on it).
-continuum::SolverSettings column(double dz, double L, continuum::FluxScheme flux, bool face_work) {
+continuum::SolverSettings column(double dz, double L, continuum::FluxScheme flux, bool face_work,
+                                 bool hydrostatic = false) {
   auto s = box_settings({1, 1, int(std::lround(L / dz))}, {1, 1, dz}, true);
   s.model.closures.restitution = 1.0;
   s.model.flux = flux;
   s.model.gravity_work =
       face_work ? continuum::ModelParams::GravityWork::face : continuum::ModelParams::GravityWork::cell;
   s.model.diffusivity_max = 10;
+  s.model.hydrostatic_reconstruction = hydrostatic;
   s.gravity = 1.0;
   s.cfl = 0.8;
   s.dt_floor = 0;
@@ -68,8 +70,8 @@ void set_disturbed(continuum::Solver& solver, double L) {
 }
 
 // The disturbed column run to t_end.
-Relaxed relax(double dz, double L, double t_end, continuum::FluxScheme flux, bool face_work) {
-  continuum::Solver solver(PETSC_COMM_SELF, column(dz, L, flux, face_work));
+Relaxed relax(double dz, double L, double t_end, continuum::FluxScheme flux, bool face_work, bool hydrostatic = false) {
+  continuum::Solver solver(PETSC_COMM_SELF, column(dz, L, flux, face_work, hydrostatic));
   set_disturbed(solver, L);
   while (solver.time() < t_end) solver.step(t_end, Limit::cycle_end);
   Relaxed r;
@@ -162,4 +164,71 @@ TEST(Hydrostatic, FaceGravityWorkConservesEnergyWithPotential) {
   }
   EXPECT_LT(drift[1], 1e-12);
   EXPECT_GT(drift[0], 1e-5);
+}
+
+// The well-balanced z faces (-cont_hydrostatic_reconstruction) under muscl_z, the default flux: the
+// elastic column relaxes to rest in the scheme's discrete equilibrium, p_{k+1} - p_k = -g dz (n_k +
+// n_{k+1})/2 at uniform T, where every flux but the pressure vanishes. Without it (above, "Hydrostatic
+// layers"): a steady spurious current |u_z| 8.4e-3 (dz = 0.25), the cell gravity work heating the column
+// by 4 % per 100 time units, and a 1 % density error at the wall. Measured with it (t = 200, dz = 0.25 /
+// 0.125): |u_z| 8.0e-9 / 7.3e-9 (the disturbance's last sound waves, still decaying), T spread 1e-9,
+// mean T change from t = 100 to 200 9.9e-8 / 9.1e-8 (with the cell gravity work), every cell's density
+// within 0.0045 dz^2 n(0) of the exact cell average (2.8e-4 / 7.0e-5: second order cell by cell, no
+// zigzag), the wall cell 1.2e-4 / 3.0e-5. Bounds: |u_z| < 1e-6, |T change| < 1e-6, T spread < 1e-6,
+// cell error < 0.01 dz^2 n(0) and falling more than 3x per halving of dz.
+TEST(Hydrostatic, WellBalancedFacesKeepTheColumnAtRest) {
+  const double L = 16;
+  double err_prev = 0;
+  for (double dz : {0.25, 0.125}) {
+    continuum::Solver solver(PETSC_COMM_SELF, column(dz, L, continuum::FluxScheme::muscl_z, false, true));
+    set_disturbed(solver, L);
+    while (solver.time() < 100.0) solver.step(100.0, Limit::cycle_end);
+    auto mean_T = [&]() {
+      double m = 0, mt = 0;
+      for_owned(solver, [&](int, int, int, const double* U) {
+        const double n = U[0], uz = U[3] / n;
+        m += n, mt += n * (2.0 / 3.0) * (U[4] / n - 0.5 * uz * uz);
+      });
+      return mt / m;
+    };
+    const double t100 = mean_T();
+    while (solver.time() < 200.0) solver.step(200.0, Limit::cycle_end);
+    const double rise = mean_T() / t100 - 1.0;
+    std::vector<double> n, T;
+    double max_speed = 0;
+    for_owned(solver, [&](int, int, int, const double* U) {
+      const double uz = U[3] / U[0];
+      n.push_back(U[0]);
+      T.push_back((2.0 / 3.0) * (U[4] / U[0] - 0.5 * uz * uz));
+      if (U[0] > 1e-3) max_speed = std::max(max_speed, std::fabs(uz));
+    });
+    double mass = 0, Tn = 0, Tmax = 0, Tmin = 1e300;
+    for (std::size_t k = 0; k < n.size(); ++k) {
+      mass += n[k] * dz, Tn += n[k] * T[k] * dz;
+      if (n[k] > 1e-3) Tmax = std::max(Tmax, T[k]), Tmin = std::min(Tmin, T[k]);
+    }
+    const double Tbar = Tn / mass;
+    const int sub = 64;
+    const double h = dz / sub;
+    const auto ex = profile_of_mass(mass, Tbar, 1.0, L, h);
+    double err = 0, wall = 0;
+    for (std::size_t k = 0; k < n.size(); ++k) {
+      const double avg = simpson(ex, h, int(k) * sub, int(k + 1) * sub) / dz;
+      err = std::max(err, std::fabs(n[k] - avg));
+      if (k == 0) wall = (n[0] - avg) / avg;
+    }
+    err /= n[0];
+    std::printf(
+        "well-balanced dz %.3f: |u_z| max %.2e, T spread %.2e, mean T change t = 100..200 %.2e, "
+        "cell density error %.2e n(0) = %.4f dz^2, wall cell %.2e\n",
+        dz, max_speed, (Tmax - Tmin) / Tbar, rise, err, err / (dz * dz), wall);
+    EXPECT_LT(max_speed, 1e-6) << dz;
+    EXPECT_LT(std::fabs(rise), 1e-6) << dz;
+    EXPECT_LT((Tmax - Tmin) / Tbar, 1e-6) << dz;
+    EXPECT_LT(err, 0.01 * dz * dz) << dz;
+    if (err_prev > 0) {
+      EXPECT_LT(err, err_prev / 3) << dz;
+    }
+    err_prev = err;
+  }
 }

@@ -142,6 +142,31 @@ TEST(Kernel, FastVariantsEqualReferenceBitForBit) {
       s.model.gravity_work = continuum::ModelParams::GravityWork::face;
       vs.push_back({"face gravity work, flux " + std::to_string(int(flux)) + " cells " + std::to_string(cells[2]), s});
     }
+  // The well-balanced z faces (-cont_hydrostatic_reconstruction): 3-D with walls (plain, inelastic
+  // walls through the wall instance, a thermal plate), periodic, every limiter, and the column over
+  // several slabs. The rough state mixes cells whose scale height is above and below dz (both branches).
+  for (auto flux : {FluxScheme::muscl, FluxScheme::muscl_z})
+    for (bool walls : {true, false}) {
+      auto s = base({7, 5, 24}, walls);
+      s.model.flux = flux;
+      s.model.hydrostatic_reconstruction = true;
+      vs.push_back({"hydrostatic flux " + std::to_string(int(flux)) + (walls ? " walls" : " periodic"), s});
+    }
+  for (auto lim : {Limiter::minmod, Limiter::van_leer, Limiter::none}) {
+    auto s = base({6, 6, 20}, true);
+    s.model.flux = FluxScheme::muscl_z;
+    s.model.limiter = lim;
+    s.model.hydrostatic_reconstruction = true;
+    s.model.bottom = {continuum::TangentialBC::no_slip, continuum::ThermalBC::inelastic, 0.6, 1.0};
+    s.model.top = {continuum::TangentialBC::free_slip, continuum::ThermalBC::thermal, 0.7, 0.8};
+    vs.push_back({"hydrostatic limiter " + std::to_string(int(lim)) + " inelastic plate, thermal ceiling", s});
+  }
+  {
+    auto s = base({1, 1, 3000}, true);
+    s.model.flux = FluxScheme::muscl_z;
+    s.model.hydrostatic_reconstruction = true;
+    vs.push_back({"hydrostatic long column", s});
+  }
   {
     auto s = base({1, 1, 3000}, true);  // a column longer than one slab of the kernel
     vs.push_back({"long column", s});

@@ -106,6 +106,11 @@ class Closures {
   double G_transport(double nu) const { return G(std::min(nu, m_p.nu_transport)); }
 
   double pressure(double n, double T) const { return n * T * (1.0 + m_zfac * G(solid_fraction(n))); }
+  // (d p / d n) at constant T: T [Z + nu Z'(nu)], Z' = 2(1+e) (g0 + nu g0').
+  double dpressure_dn(double n, double T) const {
+    const double nu = solid_fraction(n);
+    return T * (1.0 + m_zfac * (nu * g0(nu) + nu * (g0(nu) + nu * dg0(nu))));
+  }
   double shear_viscosity(double n, double T) const {
     const double g = G_transport(solid_fraction(n));
     return (5.0 * sqrt_pi / 96.0) * n * std::sqrt(T) * (1.0 / g + 16.0 / 5.0 + (64.0 / 25.0) * (1.0 + 12.0 / pi) * g) *

@@ -53,6 +53,56 @@ struct FaceState {
   return s;
 }
 
+// Hydrostatic (well-balanced) reconstruction of the z faces (-cont_hydrostatic_reconstruction).
+// The pressure at a z face seen from cell c: the discrete hydrostatic profile through c, whose
+// neighbours would have p_c -+ gdz (n_c + n_nb)/2 (gdz = g_eff dz, g_eff along -z), plus half the
+// limited slope of the neighbours' deviations from it (c's own deviation is 0). S = +1: the face above
+// c (o = c + 1 across it, q = c - 1); S = -1: the face below c (o = c - 1, q = c + 1). In the discrete
+// equilibrium both deviations vanish and the two sides of a face give p_c - gdz n_c/2 = p_o + gdz n_o/2.
+template <int S, class Slope>
+[[gnu::always_inline]] inline double hydrostatic_face_pressure(double pc, double nc, double po, double no, double pq,
+                                                               double nq, double gdz, Slope slope) {
+  const double h = 0.5 * gdz;
+  const double d_o = (po - pc) + double(S) * h * (nc + no);
+  const double d_q = (pq - pc) - double(S) * h * (nc + nq);
+  const double sl = S > 0 ? slope(-d_q, d_o) : slope(-d_o, d_q);
+  return pc - double(S) * h * nc + double(S) * 0.5 * sl;
+}
+
+// The density with pressure p at temperature T: Newton from n0 (p(n) at fixed T is increasing and
+// convex, so every iterate stays positive; four steps from the MUSCL value, within O(dz^2) of the root
+// in a smooth layer, reach round-off), kept within [n0/2, 2 n0] (far from equilibrium, where four steps
+// may not converge).
+[[gnu::always_inline]] inline double density_at_pressure(double p, double T, double n0, const Closures& cl) {
+  double n = n0;
+  for (int it = 0; it < 4; ++it) n -= (cl.pressure(n, T) - p) / cl.dpressure_dn(n, T);
+  return std::min(std::max(n, 0.5 * n0), 2.0 * n0);
+}
+
+// One side's face state: the MUSCL state s with its density and pressure replaced by the hydrostatic
+// ones, where the cell's pressure scale height p_c/(|g_eff| n_c) exceeds dz and pf > 0; elsewhere (cold
+// or near-vacuum cells, where the extrapolation of a hydrostatic profile is meaningless) s unchanged.
+[[gnu::always_inline]] inline FaceState hydrostatic_state(const FaceState& s, double pf, double pc, double nc,
+                                                          double gdz, const Closures& cl) {
+  const bool ok = pc > std::fabs(gdz) * nc && pf > 0;
+  const double n = density_at_pressure(ok ? pf : s.p, s.T, s.n, cl);
+  FaceState h = s;
+  h.n = ok ? n : s.n;
+  h.p = ok ? pf : s.p;
+  h.E = ok ? n * (0.5 * (s.u[0] * s.u[0] + s.u[1] * s.u[1] + s.u[2] * s.u[2]) + 1.5 * s.T) : s.E;
+  return h;
+}
+
+// At a wall face the ghost side takes the inside's density and pressure (its velocity and temperature
+// are the mirror reconstruction's), so that no mass crosses the wall and the wall pressure is the
+// inside's hydrostatic one.
+[[gnu::always_inline]] inline void mirror_density(FaceState& ghost, const FaceState& inside) {
+  ghost.n = inside.n;
+  ghost.p = inside.p;
+  ghost.E =
+      inside.n * (0.5 * (ghost.u[0] * ghost.u[0] + ghost.u[1] * ghost.u[1] + ghost.u[2] * ghost.u[2]) + 1.5 * ghost.T);
+}
+
 // F_d(U) of one state, added with weight w into F[0..4].
 [[gnu::always_inline]] inline void add_euler_flux(const FaceState& s, int d, double w, double* F) {
   const double mflux = s.n * s.u[d];

@@ -64,6 +64,13 @@ struct ModelParams {
   // dissipation), at the price of moving energy between the internal and the mechanical parts, which
   // drives the cold atmosphere's T below 0 (docs/continuum.md "Hydrostatic layers and the work of gravity").
   enum class GravityWork { cell, face } gravity_work = GravityWork::cell;
+  // Well-balanced z faces of the MUSCL fluxes (-cont_hydrostatic_reconstruction): each side's face
+  // pressure is the discrete hydrostatic profile through its cell, p_c -+ g_eff dz n_c / 2, plus the
+  // limited slope of the deviations from it; the face density is the one with that pressure at the
+  // reconstructed T; at the walls the ghost side takes the inside's density and pressure. A layer at rest
+  // in the discrete equilibrium p_{k+1} - p_k = -g dz (n_k + n_{k+1})/2 (uniform T) then has zero
+  // fluxes but the pressure, which balances -g n_k exactly (docs/continuum.md "Hydrostatic layers").
+  bool hydrostatic_reconstruction = false;
 };
 
 // Primitive state of one cell with the floors applied, plus its transport coefficients (capped).
