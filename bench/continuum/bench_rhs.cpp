@@ -11,6 +11,7 @@
 //
 //   bench_continuum_rhs [-nx 21 -ny 21 -nz 160 -reps 7]        (1 rank; run under mpiexec for more)
 //   bench_continuum_rhs -flux muscl_z -variant avx512 -lateral_shock 0   (one scheme, one kernel, k2)
+//   bench_continuum_rhs -flux muscl_z -hydrostatic 1     (the well-balanced z faces)
 #include <petscsys.h>
 
 #include <algorithm>
@@ -64,6 +65,8 @@ int main(int argc, char** argv) {
     // -lateral_shock K2: muscl_z's sensor-switched lateral second difference (default: the model's).
     PetscReal k2 = continuum::ModelParams{}.lateral_shock;
     PetscOptionsGetReal(nullptr, nullptr, "-lateral_shock", &k2, nullptr);
+    PetscBool hydrostatic = PETSC_FALSE;  // -hydrostatic 1: -cont_hydrostatic_reconstruction
+    PetscOptionsGetBool(nullptr, nullptr, "-hydrostatic", &hydrostatic, nullptr);
     // -flux NAME / -variant NAME: time only that scheme / kernel variant (profiling).
     char only_flux[32] = "", only_variant[32] = "";
     PetscOptionsGetString(nullptr, nullptr, "-flux", only_flux, sizeof only_flux, nullptr);
@@ -112,6 +115,7 @@ int main(int argc, char** argv) {
       st.model.flux = flux;
       st.model.diffusivity_max = 3;
       st.model.lateral_shock = k2;
+      st.model.hydrostatic_reconstruction = hydrostatic == PETSC_TRUE;
       st.gravity = 1.0;
       continuum::Solver solver(comm, st);
       layer(solver);

@@ -193,8 +193,8 @@ CONT_INLINE void face_run(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f
         const double pr = hydrostatic_face_pressure<-1>(p[R], n[R], p[L], n[L], p[RR], n[RR], gdz, sl_fn);
         sl = hydrostatic_state(sl, pl, p[L], n[L], gdz, cl);
         sr = hydrostatic_state(sr, pr, p[R], n[R], gdz, cl);
-        if (mirror < 0) mirror_density(sl, sr);
-        if (mirror > 0) mirror_density(sr, sl);
+        mirror_density(sl, sr, mirror < 0);
+        mirror_density(sr, sl, mirror > 0);
       }
       rusanov_flux(sl, sr, D, Ff);
     }

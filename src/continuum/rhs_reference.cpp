@@ -181,8 +181,8 @@ void ReferenceRhsKernel::face_fluxes(const Box& b, double g_eff) {
                   hydrostatic_face_pressure<-1>(m_p[R], m_n[R], m_p[L], m_n[L], m_p[RR], m_n[RR], gdz, sl_fn);
               sl = hydrostatic_state(sl, pl, m_p[L], m_n[L], gdz, m_closures);
               sr = hydrostatic_state(sr, pr, m_p[R], m_n[R], gdz, m_closures);
-              if (wall < 0) mirror_density(sl, sr);
-              if (wall > 0) mirror_density(sr, sl);
+              mirror_density(sl, sr, wall < 0);
+              mirror_density(sr, sl, wall > 0);
             }
           }
           rusanov_flux(sl, sr, D, Ff);

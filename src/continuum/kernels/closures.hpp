@@ -106,10 +106,14 @@ class Closures {
   double G_transport(double nu) const { return G(std::min(nu, m_p.nu_transport)); }
 
   double pressure(double n, double T) const { return n * T * (1.0 + m_zfac * G(solid_fraction(n))); }
-  // (d p / d n) at constant T: T [Z + nu Z'(nu)], Z' = 2(1+e) (g0 + nu g0').
-  double dpressure_dn(double n, double T) const {
+  // One Newton step towards the density with pressure p at temperature T: n - (p(n) - p) / (dp/dn)_T,
+  // (dp/dn)_T = T [Z + nu Z'(nu)], Z' = 2(1+e) (g0 + nu g0'); one g0 and one g0' (two divisions).
+  double pressure_newton_step(double n, double T, double p) const {
     const double nu = solid_fraction(n);
-    return T * (1.0 + m_zfac * (nu * g0(nu) + nu * (g0(nu) + nu * dg0(nu))));
+    const double g = g0(nu), G = nu * g;
+    const double f = n * T * (1.0 + m_zfac * G) - p;
+    const double df = T * (1.0 + m_zfac * (G + nu * (g + nu * dg0(nu))));
+    return n - f / df;
   }
   double shear_viscosity(double n, double T) const {
     const double g = G_transport(solid_fraction(n));

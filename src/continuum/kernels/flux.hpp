@@ -70,12 +70,11 @@ template <int S, class Slope>
 }
 
 // The density with pressure p at temperature T: Newton from n0 (p(n) at fixed T is increasing and
-// convex, so every iterate stays positive; four steps from the MUSCL value, within O(dz^2) of the root
-// in a smooth layer, reach round-off), kept within [n0/2, 2 n0] (far from equilibrium, where four steps
-// may not converge).
+// convex, so every iterate stays positive; three steps from the MUSCL value, within O(dz^2) of the root
+// in a smooth layer, reach round-off), kept within [n0/2, 2 n0] (far from equilibrium, where three steps
+// may not converge). Written out, not a loop: GCC does not vectorise a face loop holding two inner loops.
 [[gnu::always_inline]] inline double density_at_pressure(double p, double T, double n0, const Closures& cl) {
-  double n = n0;
-  for (int it = 0; it < 4; ++it) n -= (cl.pressure(n, T) - p) / cl.dpressure_dn(n, T);
+  const double n = cl.pressure_newton_step(cl.pressure_newton_step(cl.pressure_newton_step(n0, T, p), T, p), T, p);
   return std::min(std::max(n, 0.5 * n0), 2.0 * n0);
 }
 
@@ -95,12 +94,13 @@ template <int S, class Slope>
 
 // At a wall face the ghost side takes the inside's density and pressure (its velocity and temperature
 // are the mirror reconstruction's), so that no mass crosses the wall and the wall pressure is the
-// inside's hydrostatic one.
-[[gnu::always_inline]] inline void mirror_density(FaceState& ghost, const FaceState& inside) {
-  ghost.n = inside.n;
-  ghost.p = inside.p;
-  ghost.E =
+// inside's hydrostatic one. Applied where `on` (selects, no branch: the face loops stay vectorised).
+[[gnu::always_inline]] inline void mirror_density(FaceState& ghost, const FaceState& inside, bool on) {
+  const double E =
       inside.n * (0.5 * (ghost.u[0] * ghost.u[0] + ghost.u[1] * ghost.u[1] + ghost.u[2] * ghost.u[2]) + 1.5 * ghost.T);
+  ghost.n = on ? inside.n : ghost.n;
+  ghost.p = on ? inside.p : ghost.p;
+  ghost.E = on ? E : ghost.E;
 }
 
 // F_d(U) of one state, added with weight w into F[0..4].
