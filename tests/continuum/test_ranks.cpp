@@ -74,3 +74,15 @@ TEST(Ranks, ColumnSplitInZIsRankIndependent) {
   s.scheme = continuum::Scheme::ssp3;
   compare_world_and_self(s, 40);
 }
+
+// The well-balanced z faces read two cells on either side of a face and mirror at the walls: a column
+// split in z (each wall on another rank) and the 3-D grid.
+TEST(Ranks, WellBalancedFacesAreRankIndependent) {
+  for (bool column : {true, false}) {
+    auto s = column ? box_settings({1, 1, 40}, {1, 1, 0.5}, true) : box_settings({6, 4, 24}, {2, 2, 0.5}, true);
+    s.model.flux = continuum::FluxScheme::muscl_z;
+    s.model.hydrostatic_reconstruction = true;
+    s.scheme = continuum::Scheme::ssp2;
+    compare_world_and_self(s, 30);
+  }
+}
