@@ -130,6 +130,10 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
     throw core::Error("option -cont_nu_max = " + c.text("cont_nu_max") +
                       " must be below -cont_nu_c = " + c.text("cont_nu_c"));
   if (c.real("cont_nu_f") >= c.real("cont_nu_c")) throw core::Error("option -cont_nu_f must be below -cont_nu_c");
+  if (c.boolean("cont_hydrostatic_reconstruction") && c.text("cont_flux") != "muscl" &&
+      c.text("cont_flux") != "muscl_z")
+    throw core::Error("option -cont_hydrostatic_reconstruction needs -cont_flux muscl_z or muscl (got " +
+                      c.text("cont_flux") + ")");
   const double slab = scene.areal_density * (core::pi / 6.0) / scene.pour_fraction;
   if (slab >= 0.5 * r.height)
     throw core::Error("option -cont_height = " + c.text("cont_height") + " leaves no room above the layer (depth " +

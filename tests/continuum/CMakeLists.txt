@@ -16,6 +16,12 @@ add_mpi_test(NAME continuum.restart NP 2 COMMAND test_continuum_mpi --gtest_filt
 add_mpi_test(NAME continuum.main.unknown_option NP 1 COMMAND shaker-continuum -lx 12 -ly 12 -cont_dz 1
              -cont_height 20 -transient_cycles 1 -average_cycles 0 -output main_unknown -cont_typo 1 LABELS unit)
 set_tests_properties(continuum.main.unknown_option PROPERTIES PASS_REGULAR_EXPRESSION "unknown option: -cont_typo")
+# An option that does not apply to the chosen flux is an error naming it too.
+add_mpi_test(NAME continuum.main.hydrostatic_needs_muscl NP 1 COMMAND shaker-continuum -lx 12 -ly 12 -cont_dz 1
+             -cont_height 20 -transient_cycles 1 -average_cycles 0 -output main_hydrostatic -cont_flux central
+             -cont_hydrostatic_reconstruction true LABELS unit)
+set_tests_properties(continuum.main.hydrostatic_needs_muscl PROPERTIES PASS_REGULAR_EXPRESSION
+                     "option -cont_hydrostatic_reconstruction needs -cont_flux muscl_z or muscl")
 
 # tools/compare_profiles.py (MD vs continuum profiles) on synthetic input with known answers.
 add_test(NAME continuum.compare_profiles COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_profiles.py)
