@@ -70,8 +70,8 @@ void set_disturbed(continuum::Solver& solver, double L) {
 }
 
 // The disturbed column run to t_end.
-Relaxed relax(double dz, double L, double t_end, continuum::FluxScheme flux, bool face_work, bool hydrostatic = false) {
-  continuum::Solver solver(PETSC_COMM_SELF, column(dz, L, flux, face_work, hydrostatic));
+Relaxed relax(double dz, double L, double t_end, continuum::FluxScheme flux, bool face_work) {
+  continuum::Solver solver(PETSC_COMM_SELF, column(dz, L, flux, face_work));
   set_disturbed(solver, L);
   while (solver.time() < t_end) solver.step(t_end, Limit::cycle_end);
   Relaxed r;
@@ -82,6 +82,28 @@ Relaxed relax(double dz, double L, double t_end, continuum::FluxScheme flux, boo
     if (n > 1e-3) r.max_speed = std::max(r.max_speed, std::fabs(uz));
   });
   return r;
+}
+
+// The relaxed column against the exact profile of its own mass and mass-weighted mean temperature:
+// the exact cell averages (Simpson, 64 samples per cell) and the temperature range where n > 1e-3.
+struct Profile {
+  double Tbar = 0, Tmin = 1e300, Tmax = 0;
+  std::vector<double> avg;
+};
+Profile against_profile(const std::vector<double>& n, const std::vector<double>& T, double dz, double L) {
+  Profile p;
+  double mass = 0, Tn = 0;
+  for (std::size_t k = 0; k < n.size(); ++k) {
+    mass += n[k] * dz, Tn += n[k] * T[k] * dz;
+    if (n[k] > 1e-3) p.Tmax = std::max(p.Tmax, T[k]), p.Tmin = std::min(p.Tmin, T[k]);
+  }
+  p.Tbar = Tn / mass;
+  const int sub = 64;
+  const double h = dz / sub;
+  const auto ex = profile_of_mass(mass, p.Tbar, 1.0, L, h);
+  p.avg.resize(n.size());
+  for (std::size_t k = 0; k < n.size(); ++k) p.avg[k] = simpson(ex, h, int(k) * sub, int(k + 1) * sub) / dz;
+  return p;
 }
 
 }  // namespace
@@ -100,17 +122,9 @@ TEST(Hydrostatic, ElasticColumnRelaxesToTheIsothermalHydrostaticProfile) {
   double zigzag_prev = 0, pair_prev = 0;
   for (double dz : {0.25, 0.125}) {
     const Relaxed r = relax(dz, L, 200.0, continuum::FluxScheme::central, true);
-    double mass = 0, Tn = 0, Tmax = 0, Tmin = 1e300;
-    for (std::size_t k = 0; k < r.n.size(); ++k) {
-      mass += r.n[k] * dz, Tn += r.n[k] * r.T[k] * dz;
-      if (r.n[k] > 1e-3) Tmax = std::max(Tmax, r.T[k]), Tmin = std::min(Tmin, r.T[k]);
-    }
-    const double Tbar = Tn / mass;
-    const int sub = 64;  // Simpson samples per cell
-    const double h = dz / sub;
-    const auto ex = profile_of_mass(mass, Tbar, 1.0, L, h);
-    std::vector<double> avg(r.n.size());
-    for (std::size_t k = 0; k < r.n.size(); ++k) avg[k] = simpson(ex, h, int(k) * sub, int(k + 1) * sub) / dz;
+    const Profile pr = against_profile(r.n, r.T, dz, L);
+    const double Tbar = pr.Tbar, Tmax = pr.Tmax, Tmin = pr.Tmin;
+    const std::vector<double>& avg = pr.avg;
     double pair_err = 0, zigzag = 0;
     for (std::size_t k = 0; k + 1 < r.n.size(); k += 2) {
       pair_err = std::max(pair_err, std::fabs(0.5 * (r.n[k] + r.n[k + 1]) - 0.5 * (avg[k] + avg[k + 1])));
@@ -202,22 +216,12 @@ TEST(Hydrostatic, WellBalancedFacesKeepTheColumnAtRest) {
       T.push_back((2.0 / 3.0) * (U[4] / U[0] - 0.5 * uz * uz));
       if (U[0] > 1e-3) max_speed = std::max(max_speed, std::fabs(uz));
     });
-    double mass = 0, Tn = 0, Tmax = 0, Tmin = 1e300;
-    for (std::size_t k = 0; k < n.size(); ++k) {
-      mass += n[k] * dz, Tn += n[k] * T[k] * dz;
-      if (n[k] > 1e-3) Tmax = std::max(Tmax, T[k]), Tmin = std::min(Tmin, T[k]);
-    }
-    const double Tbar = Tn / mass;
-    const int sub = 64;
-    const double h = dz / sub;
-    const auto ex = profile_of_mass(mass, Tbar, 1.0, L, h);
-    double err = 0, wall = 0;
-    for (std::size_t k = 0; k < n.size(); ++k) {
-      const double avg = simpson(ex, h, int(k) * sub, int(k + 1) * sub) / dz;
-      err = std::max(err, std::fabs(n[k] - avg));
-      if (k == 0) wall = (n[0] - avg) / avg;
-    }
+    const Profile pr = against_profile(n, T, dz, L);
+    const double Tbar = pr.Tbar, Tmax = pr.Tmax, Tmin = pr.Tmin;
+    double err = 0;
+    for (std::size_t k = 0; k < n.size(); ++k) err = std::max(err, std::fabs(n[k] - pr.avg[k]));
     err /= n[0];
+    const double wall = (n[0] - pr.avg[0]) / pr.avg[0];
     std::printf(
         "well-balanced dz %.3f: |u_z| max %.2e, T spread %.2e, mean T change t = 100..200 %.2e, "
         "cell density error %.2e n(0) = %.4f dz^2, wall cell %.2e\n",

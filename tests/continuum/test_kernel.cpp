@@ -178,6 +178,28 @@ TEST(Kernel, FastVariantsEqualReferenceBitForBit) {
   for (const auto& v : vs) expect_identical(v);
 }
 
+// The bit-for-bit cases above would pass vacuously if the well-balanced branch never acted on the rough
+// state: there it must change the RHS (reference kernel, 3-D muscl_z with walls, and the column).
+TEST(Kernel, HydrostaticFacesActOnTheRoughState) {
+  for (std::array<int, 3> cells : {std::array<int, 3>{7, 5, 24}, std::array<int, 3>{1, 1, 64}}) {
+    std::vector<double> r[2];
+    for (int h = 0; h < 2; ++h) {
+      auto s = base(cells, true);
+      s.model.flux = FluxScheme::muscl_z;
+      s.model.hydrostatic_reconstruction = h == 1;
+      continuum::Solver solver(PETSC_COMM_SELF, s);
+      rough_state(solver, 11);
+      solver.kernel().set_variant(RhsVariant::reference);
+      r[h] = rhs_of(solver, 0.3);
+    }
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < r[0].size(); ++i) differ += r[0][i] != r[1][i];
+    std::printf("cells %d x %d x %d: the well-balanced faces change %zu of %zu RHS values\n", cells[0], cells[1],
+                cells[2], differ, r[0].size());
+    EXPECT_GT(differ, r[0].size() / 10);
+  }
+}
+
 TEST(Kernel, VariantSelection) {
   EXPECT_TRUE(continuum::rhs_variant_supported(RhsVariant::portable));
   EXPECT_TRUE(continuum::rhs_variant_supported(RhsVariant::reference));
