@@ -124,6 +124,11 @@ __attribute__((target("avx2"))) void cube_avx2(double* r, int n, double inv_n) {
     const __m256d p = _mm256_mul_pd(_mm256_loadu_pd(r + i), s);
     _mm256_storeu_pd(r + i, _mm256_xor_pd(_mm256_mul_pd(_mm256_mul_pd(p, p), p), sign));
   }
+  if (i + 2 <= n) {  // a pair left (nx = 42), in the vector unit as the update's last pair
+    const __m128d p = _mm_mul_pd(_mm_loadu_pd(r + i), _mm256_castpd256_pd128(s));
+    _mm_storeu_pd(r + i, _mm_xor_pd(_mm_mul_pd(_mm_mul_pd(p, p), p), _mm256_castpd256_pd128(sign)));
+    i += 2;
+  }
   cube_generic(r, i, n, inv_n);
 }
 #endif
@@ -189,7 +194,12 @@ __attribute__((target("avx512f"), always_inline)) inline __m512d coef8(const dou
                                _mm512_castpd256_pd512(_mm256_loadu_pd(x + n)));
 }
 
-// 4 modes (8 doubles) per iteration.
+// The same for the modes of mask kc only (a column's last 1-3 modes; the other lanes are zero).
+__attribute__((target("avx512f"), always_inline)) inline __m512d coef8m(__mmask8 kc, const double* x, int n) {
+  return _mm512_permutexvar_pd(_mm512_setr_epi64(0, 0, 1, 1, 2, 2, 3, 3), _mm512_maskz_loadu_pd(kc, x + n));
+}
+
+// 4 modes (8 doubles) per iteration, then the last 1-3 masked.
 template <bool Prev, bool Noise>
 __attribute__((target("avx512f"))) void update_avx512(const ColumnArgs& c) {
   auto coef = coef8;
@@ -205,7 +215,15 @@ __attribute__((target("avx512f"))) void update_avx512(const ColumnArgs& c) {
     if constexpr (Noise) r = _mm512_add_pd(r, _mm512_mul_pd(coef(c.sd, n), _mm512_loadu_pd(xi + 2 * n)));
     _mm512_storeu_pd(psi + 2 * n, r);
   }
-  update_generic<Prev, Noise>(c, n);
+  if (n < c.ny) {  // the last 1-3 modes with masked loads and stores (lanes past the column unused)
+    const __mmask8 k = static_cast<__mmask8>((1u << (2 * (c.ny - n))) - 1);
+    const __mmask8 kc = static_cast<__mmask8>((1u << (c.ny - n)) - 1);
+    __m512d r = _mm512_add_pd(_mm512_mul_pd(coef8m(kc, c.e, n), _mm512_maskz_loadu_pd(k, psi + 2 * n)),
+                              _mm512_mul_pd(coef8m(kc, c.q, n), _mm512_maskz_loadu_pd(k, nl + 2 * n)));
+    if constexpr (Prev) r = _mm512_add_pd(r, _mm512_mul_pd(coef8m(kc, c.qp, n), _mm512_maskz_loadu_pd(k, nlp + 2 * n)));
+    if constexpr (Noise) r = _mm512_add_pd(r, _mm512_mul_pd(coef8m(kc, c.sd, n), _mm512_maskz_loadu_pd(k, xi + 2 * n)));
+    _mm512_mask_storeu_pd(psi + 2 * n, k, r);
+  }
 }
 #pragma GCC diagnostic pop
 
@@ -219,7 +237,15 @@ __attribute__((target("avx2"), always_inline)) inline void update2_avx2(double* 
   _mm256_storeu_pd(psi, r);
 }
 
-// 4 modes per iteration as two vectors of 2 modes.
+// (x[n], x[n], x[n+1], x[n+1]): the coefficients of modes n, n + 1 onto their (re, im).
+__attribute__((target("avx2"), always_inline)) inline __m256d pair_coef(const double* x, int n) {
+  const __m128d v = _mm_loadu_pd(x + n);
+  return _mm256_set_m128d(_mm_unpackhi_pd(v, v), _mm_unpacklo_pd(v, v));
+}
+
+// 4 modes per iteration as two vectors of 2 modes, then a last pair: a column's update never leaves
+// the vector unit (the scalar tail for the last 2 of 42 modes cost as much as the other 40 in the
+// solver, 2026-12-21: 3.8 of 21.6 us per 42^2 step went to the update, 0.9 with the pair).
 template <bool Prev, bool Noise>
 __attribute__((target("avx2"))) void update_avx2(const ColumnArgs& c) {
   double* psi = reinterpret_cast<double*>(c.psi);
@@ -239,6 +265,12 @@ __attribute__((target("avx2"))) void update_avx2(const ColumnArgs& c) {
     update2_avx2<Prev, Noise>(psi + 2 * n + 4, nl + 2 * n + 4, nlp + 2 * n + 4, xi + 2 * n + 4,
                               _mm256_permute4x64_pd(e, 0xfa), _mm256_permute4x64_pd(q, 0xfa),
                               _mm256_permute4x64_pd(qp, 0xfa), _mm256_permute4x64_pd(sd, 0xfa));
+  }
+  if (n + 2 <= c.ny) {  // the last two modes (ny = 42: 2 of every 42) as one more vector
+    update2_avx2<Prev, Noise>(psi + 2 * n, nl + 2 * n, nlp + 2 * n, xi + 2 * n, pair_coef(c.e, n), pair_coef(c.q, n),
+                              Prev ? pair_coef(c.qp, n) : _mm256_setzero_pd(),
+                              Noise ? pair_coef(c.sd, n) : _mm256_setzero_pd());
+    n += 2;
   }
   update_generic<Prev, Noise>(c, n);
 }
