@@ -7,6 +7,7 @@ add_library(shaker_continuum
   options.cpp
   positivity.cpp
   rhs.cpp
+  ring_buffer.cpp
   rhs_reference.cpp
   simulation.cpp
   solver.cpp

@@ -223,7 +223,7 @@ CONT_INLINE void face_run(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f
 // chunk is first transposed by single-stride loops into L1-resident arrays.
 constexpr std::ptrdiff_t chunk = 256;
 // Owned cells per z slab (sets the slab height P; the work window is P + 4 planes).
-constexpr int kSlabCells = 2048;
+constexpr int kSlabCells = 1024;
 
 struct PrimArgs {
   const double* u;
@@ -531,9 +531,11 @@ void RhsKernel::set_variant(RhsVariant v) {
 }
 
 // The work arrays hold a window of P + 4 z planes (a slab and the two planes on either side that its
-// stencils read), filled plane by plane inside fluxes() just before the slab that first reads them and
-// shifted down as the slabs advance, so that they stay in cache (the per-cell values do not depend on
-// where they are computed).
+// stencils read), filled plane by plane inside fluxes() just before the slab that first reads them, so
+// that they stay in cache (the per-cell values do not depend on where they are computed). Each array is
+// a mirrored ring: the window starts at cell offset (win_lo - gz0) * plane modulo the ring's capacity
+// and is contiguous from there, so advancing it moves nothing (where the double mapping is not
+// available, the kept planes are moved to the front instead).
 void RhsKernel::primitives(const Box&, const double*) {}
 
 void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs) {
@@ -544,48 +546,58 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
   const int kbeg = b.start[2], kend = b.start[2] + b.size[2], nzg = b.global[2];
   auto gidx = [&](int i, int j, int k) { return std::ptrdiff_t(b.ghost_index(i, j, k)); };
 
-  // Slab height: about kSlabCells owned cells per slab (a 21 x 21 plane: 4 planes; a column: 2048
-  // cells), so the loops are long and the slab's fluxes and work window stay in cache (L2).
+  // Slab height: about kSlabCells owned cells per slab (a 21 x 21 plane: 2 planes; a column: 1024
+  // cells), so the loops are long and the slab's fluxes and work window stay in cache (L2 of 512 KiB:
+  // 2 planes were 10-15 % faster than 4 on such a core once the window was no longer copied).
   const int P = std::clamp(kSlabCells / std::max(1, n0 * n1), 1, b.size[2]);
 
-  // The window of work planes: global planes [win_lo, win_hi] are computed, plane p at slot p - win_lo.
+  // The window of work planes: global planes [win_lo, win_hi] are computed, plane p at window cell
+  // offset (p - win_lo) * plane.
   const bool need_c = m_model.flux != FluxScheme::central;
+  const int nwork = need_c ? kSlots : kC;
   const std::size_t wcells = std::size_t(plane) * std::size_t(P + 4);
-  std::vector<std::vector<double>*> work = {&m_n,  &m_ux,  &m_uy,  &m_uz,  &m_T,   &m_p, &m_E,
-                                            &m_mu, &m_lam, &m_kap, &m_gam, &m_rho, &m_mz};
-  if (need_c) work.push_back(&m_c);
-  for (auto* v : work) v->resize(wcells);
+  // Array a's window also starts 4a cache lines further into its ring: the rings are page aligned, and
+  // the same offset in all of them would put the 14 arrays' current lines into one L1 set (8 ways).
+  auto stagger = [](int a) { return std::size_t(32 * a); };
+  for (int a = 0; a < nwork; ++a) m_work[a].reserve(wcells + stagger(a));
+  bool mirrored = true;
+  for (int a = 0; a < nwork; ++a) mirrored = mirrored && m_work[a].mirrored();
   const PrimFn prim = pick_prim(m_variant, need_c);
   const int gz0 = b.ghost_start[2], gz1 = b.ghost_start[2] + b.ghost_size[2] - 1;  // ghosted planes
   int win_lo = gz0, win_hi = gz0 - 1;
+  double* win[kSlots] = {};  // each work array's window start
   auto plane_start = [&](int k) { return gidx(b.ghost_start[0], b.ghost_start[1], k); };
   // Moves the window to start at global plane lo and computes the planes up to hi.
   auto window = [&](int lo, int hi) {
     const int keep_lo = std::max(lo, win_lo);
-    if (keep_lo <= win_hi && lo > win_lo)
-      for (auto* v : work)
-        std::memmove(v->data(), v->data() + std::size_t(keep_lo - win_lo) * plane,
+    if (!mirrored && keep_lo <= win_hi && lo > win_lo)
+      for (int a = 0; a < nwork; ++a)
+        std::memmove(m_work[a].data(), m_work[a].data() + std::size_t(keep_lo - win_lo) * plane,
                      sizeof(double) * std::size_t(win_hi - keep_lo + 1) * plane);
     if (win_hi < lo) win_hi = lo - 1;
     win_lo = lo;
+    for (int a = 0; a < nwork; ++a) {
+      const std::size_t cap = m_work[a].capacity();
+      win[a] = m_work[a].data() + (mirrored ? (std::size_t(win_lo - gz0) * std::size_t(plane) + stagger(a)) % cap : 0);
+    }
     if (hi <= win_hi) return;
     const std::ptrdiff_t slot = std::ptrdiff_t(win_hi + 1 - lo) * plane;
-    auto at = [&](std::vector<double>& v) { return v.data() + slot; };
+    auto at = [&](int a) { return win[a] + slot; };
     const PrimArgs pa{u + ndof * plane_start(win_hi + 1),
-                      at(m_n),
-                      at(m_ux),
-                      at(m_uy),
-                      at(m_uz),
-                      at(m_T),
-                      at(m_p),
-                      at(m_E),
-                      at(m_mu),
-                      at(m_lam),
-                      at(m_kap),
-                      at(m_gam),
-                      need_c ? at(m_c) : nullptr,
-                      at(m_rho),
-                      at(m_mz),
+                      at(kN),
+                      at(kUx),
+                      at(kUy),
+                      at(kUz),
+                      at(kT),
+                      at(kP),
+                      at(kE),
+                      at(kMu),
+                      at(kLam),
+                      at(kKap),
+                      at(kGam),
+                      need_c ? at(kC) : nullptr,
+                      at(kRho),
+                      at(kMz),
                       &m_model,
                       &m_closures};
     prim(pa, 0, std::ptrdiff_t(hi - win_hi) * plane);
@@ -595,8 +607,6 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
     for (int c = 0; c < ndof; ++c)
       if (act[d]) m_flux[d][c].resize(std::size_t(plane) * (P + (d == 2 ? 1 : 0)));
 
-  const Work w{m_n.data(), m_ux.data(), m_uy.data(),  m_uz.data(),  m_T.data(),   m_p.data(),
-               m_E.data(), m_mu.data(), m_lam.data(), m_kap.data(), m_gam.data(), m_c.empty() ? nullptr : m_c.data()};
   const bool muscl_z = m_model.flux == FluxScheme::muscl_z;
   FaceArgs fa[3];
   FaceFn face[3] = {nullptr, nullptr, nullptr}, wall_face = nullptr;
@@ -604,7 +614,6 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
     if (!act[D]) continue;
     const int e1 = (D + 1) % 3, e2 = (D + 2) % 3;
     FaceArgs& a = fa[D];
-    a.w = w;
     for (int c = 0; c < ndof; ++c) a.F[c] = m_flux[D][c].data();
     a.sD = st[D];
     a.s1 = act[e1] ? st[e1] : 0;
@@ -637,9 +646,6 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
     sa.sf[d] = st[d];
     sa.id[d] = 1.0 / m_model.spacing[d];
   }
-  sa.rho = m_rho.data();
-  sa.mz = m_mz.data();
-  sa.gam = m_gam.data();
   sa.g_eff = g_eff;
   for (int c = 0; c < ndof; ++c) {
     m_sum[c].resize(std::size_t(plane) * P);
@@ -652,8 +658,14 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs)
   for (int k0 = kbeg; k0 < kend; k0 += P) {
     const int k1 = std::min(k0 + P, kend);
     window(std::max(k0 - 2, gz0), std::min(k1 + 1, gz1));  // the slab's faces read planes k0 - 2 .. k1 + 1
-    const std::ptrdiff_t base = plane_start(k0);           // flux buffers: slab-relative index
-    const std::ptrdiff_t wb = plane_start(win_lo);         // work arrays: window-relative index
+    const Work w{win[kN], win[kUx], win[kUy],  win[kUz],  win[kT],   win[kP],
+                 win[kE], win[kMu], win[kLam], win[kKap], win[kGam], need_c ? win[kC] : nullptr};
+    for (auto& a : fa) a.w = w;
+    sa.rho = win[kRho];
+    sa.mz = win[kMz];
+    sa.gam = win[kGam];
+    const std::ptrdiff_t base = plane_start(k0);    // flux buffers: slab-relative index
+    const std::ptrdiff_t wb = plane_start(win_lo);  // work arrays: window-relative index
     // z faces of planes kf0..k1 (the face below plane k has upper cell in plane k); the slab's bottom
     // faces are the previous slab's top faces, moved to the front of the buffer.
     int kf0 = k0;

@@ -33,6 +33,7 @@
 #include "continuum/kernels/grid_box.hpp"
 #include "continuum/kernels/model.hpp"
 #include "continuum/rhs_reference.hpp"
+#include "continuum/ring_buffer.hpp"
 
 namespace continuum {
 
@@ -67,9 +68,11 @@ class RhsKernel {
   Closures m_closures;
   RhsVariant m_variant = RhsVariant::portable;
   ReferenceRhsKernel m_reference;
-  // Workspace (structure of arrays): primitives and capped coefficients of a window of z planes.
-  std::vector<double> m_n, m_ux, m_uy, m_uz, m_T, m_p, m_E, m_mu, m_lam, m_kap, m_gam, m_c;
-  std::vector<double> m_rho, m_mz;  // raw n and n u_z (the gravity source)
+  // Workspace (structure of arrays): primitives and capped coefficients of a window of z planes, each
+  // in a mirrored ring (the window slides without being copied). Order: n, ux, uy, uz, T, p, E, mu,
+  // lambda, kappa, gamma, raw n and n u_z (the gravity source), c (sound speed, not for central).
+  enum Slot { kN, kUx, kUy, kUz, kT, kP, kE, kMu, kLam, kKap, kGam, kRho, kMz, kC, kSlots };
+  MirroredRing m_work[kSlots];
   // Face fluxes of one slab, ndof arrays per direction, indexed by the ghosted index of the face's
   // upper cell minus the slab's first ghosted index; z holds one plane more (the slab's top faces).
   std::vector<double> m_flux[3][ndof];

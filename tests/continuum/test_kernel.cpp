@@ -16,6 +16,7 @@
 
 #include "continuum/boundary.hpp"
 #include "continuum/positivity.hpp"
+#include "continuum/ring_buffer.hpp"
 #include "continuum/time_step.hpp"
 #include "core/rng.hpp"
 #include "solver_fixtures.hpp"
@@ -176,6 +177,34 @@ TEST(Kernel, FastVariantsEqualReferenceBitForBit) {
     vs.push_back({"wide box", s});
   }
   for (const auto& v : vs) expect_identical(v);
+}
+
+// The work window slides through mirrored rings (ring_buffer.hpp): the same kernel with the plain
+// buffers (the fallback where the double mapping is not available: the kept planes are moved) gives
+// the reference's bits too, over boxes whose window wraps around its ring several times.
+TEST(Kernel, PlainWorkBuffersEqualReferenceBitForBit) {
+  continuum::MirroredRing::set_mirroring_enabled(false);
+  auto wide = base({21, 21, 13}, true);
+  auto column = base({1, 1, 3000}, true);
+  expect_identical({"wide box, plain buffers", wide});
+  expect_identical({"long column, plain buffers", column});
+  continuum::MirroredRing::set_mirroring_enabled(true);
+}
+
+TEST(Kernel, MirroredRingAliasesItsSecondHalf) {
+  continuum::MirroredRing r;
+  r.reserve(1000);
+  ASSERT_TRUE(r.mirrored()) << "memfd_create/mmap double mapping unavailable";
+  const std::size_t cap = r.capacity();
+  EXPECT_GE(cap, 1000u);
+  EXPECT_EQ(cap * sizeof(double) % 4096, 0u);
+  // A window written across the end of the ring reads back at the start, and the other way round.
+  for (std::size_t i = 0; i < 300; ++i) r.data()[cap - 100 + i] = double(i);
+  for (std::size_t i = 100; i < 300; ++i) EXPECT_EQ(r.data()[i - 100], double(i));
+  r.data()[5] = -1.0;
+  EXPECT_EQ(r.data()[cap + 5], -1.0);
+  r.reserve(10);  // smaller: keeps the storage
+  EXPECT_EQ(r.capacity(), cap);
 }
 
 // The bit-for-bit cases above would pass vacuously if the well-balanced branch never acted on the rough
