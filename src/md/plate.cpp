@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "core/error.hpp"
 
@@ -17,31 +18,39 @@ bool converged(double lo, double hi) {
   return hi - lo <= 4.0 * eps * std::max(1.0, std::fabs(lo));
 }
 
-// Root of a monotone function f on [lo, hi] with sign(f(lo)) = slo != sign(f(hi)); df is its derivative.
-// Newton from the end of the bracket on the `slo` side, with bisection whenever Newton leaves the
-// bracket or fails to halve it. Returns the end of the final bracket on the `slo` side.
-template <class F, class DF>
-double bracketed_root(F f, DF df, double lo, double hi, double slo) {
+// Root of a monotone function f on [lo, hi] with f(lo) = flo != 0 and sign(f(hi)) != sign(flo); fdf(t)
+// returns {f(t), f'(t)}. Newton from the end of the bracket on the flo side, with bisection whenever
+// Newton leaves the bracket or fails to halve it. Returns the end of the final bracket on the flo side.
+// f and f' of the plate come from one sincos of the phase, and f(lo), f'(lo) are kept from the point
+// that became lo: the same values as evaluating them afresh each iteration (as this function did
+// before), with a third of the trigonometric calls.
+template <class FDF>
+double bracketed_root(FDF fdf, double lo, double hi, double flo, double dlo) {
+  const bool pos = flo > 0;
   for (int it = 0; it < 200 && !converged(lo, hi); ++it) {
     const double width = hi - lo;
-    const double flo = f(lo);
-    const double d = df(lo);
-    double x = (d != 0) ? lo - flo / d : 0.5 * (lo + hi);
+    double x = (dlo != 0) ? lo - flo / dlo : 0.5 * (lo + hi);
     if (!(x > lo && x < hi)) x = 0.5 * (lo + hi);
-    double fx = f(x);
-    if (fx == 0) return x;
-    if ((fx > 0) == (slo > 0))
+    auto fx = fdf(x);
+    if (fx.first == 0) return x;
+    if ((fx.first > 0) == pos) {
       lo = x;
-    else
+      flo = fx.first;
+      dlo = fx.second;
+    } else {
       hi = x;
+    }
     if (hi - lo > 0.5 * width) {  // Newton was slow: bisect once more
       x = 0.5 * (lo + hi);
-      fx = f(x);
-      if (fx == 0) return x;
-      if ((fx > 0) == (slo > 0))
+      fx = fdf(x);
+      if (fx.first == 0) return x;
+      if ((fx.first > 0) == pos) {
         lo = x;
-      else
+        flo = fx.first;
+        dlo = fx.second;
+      } else {
         hi = x;
+      }
     }
   }
   return lo;
@@ -102,7 +111,22 @@ double Plate::contact_sinusoidal(double z0, double vz, double t0, double g, doub
     return (z0 + vz * tau - 0.5 * g * tau * tau) - r - A * (1.0 + std::sin(phase(t)));
   };
   auto dh = [&](double t) { return (vz - g * (t - t0)) - A * w * std::cos(phase(t)); };
-  auto d2h = [&](double t) { return -g + A * w * w * std::sin(phase(t)); };
+  // {h, h'} and {h', h''} from one sincos (the same values as the separate calls above).
+  auto sc = [&](double t) {
+    double sn, cs;
+    sincos(phase(t), &sn, &cs);
+    return std::pair<double, double>(sn, cs);
+  };
+  auto h_dh = [&](double t) {
+    const double tau = t - t0;
+    const auto [sn, cs] = sc(t);
+    return std::pair<double, double>((z0 + vz * tau - 0.5 * g * tau * tau) - r - A * (1.0 + sn),
+                                     (vz - g * tau) - A * w * cs);
+  };
+  auto dh_d2h = [&](double t) {
+    const auto [sn, cs] = sc(t);
+    return std::pair<double, double>((vz - g * (t - t0)) - A * w * cs, -g + A * w * w * sn);
+  };
 
   // Latest possible contact: the particle's centre reaches r above z = 0 (the plate's lowest point).
   const double hz = z0 - r;
@@ -142,11 +166,13 @@ double Plate::contact_sinusoidal(double z0, double vz, double t0, double g, doub
     }
     if (b > a) {
       // Monotone sub-pieces of [a, b]: h' increasing if convex, decreasing if concave.
-      const double da = dh(a), db = dh(b);
+      // h and h' at both ends (one sincos each; h there is used below when an end bounds a sub-piece).
+      const auto [ha, da] = h_dh(a);
+      const auto [hb, db] = h_dh(b);
       double cuts[3] = {a, b, b};
       int n = 2;
       if ((convex && da < 0 && db > 0) || (!convex && da > 0 && db < 0)) {
-        const double m = bracketed_root(dh, d2h, a, b, da);
+        const double m = bracketed_root(dh_d2h, a, b, da, dh_d2h(a).second);
         cuts[1] = m;
         cuts[2] = b;
         n = 3;
@@ -155,10 +181,10 @@ double Plate::contact_sinusoidal(double z0, double vz, double t0, double g, doub
         const double p = cuts[s], qq = cuts[s + 1];
         const double dmid = dh(0.5 * (p + qq));
         if (dmid > 0) continue;  // increasing: moving away from the plate
-        const double hp = h(p);
+        const double hp = s == 0 ? ha : h(p);
         if (hp <= 0) return p;  // at or below the plate and approaching
-        const double hq = h(qq);
-        if (hq < 0) return bracketed_root(h, dh, p, qq, hp);
+        const double hq = s + 2 == n ? hb : h(qq);
+        if (hq < 0) return bracketed_root(h_dh, p, qq, hp, s == 0 ? da : h_dh(p).second);
       }
     }
     a = std::max(a, b);
