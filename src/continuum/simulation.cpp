@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <optional>
 #include <vector>
 
@@ -66,8 +65,7 @@ RunSummary Simulation::run() {
   const auto& st = m_run.solver;
   const std::vector<std::uint64_t> state_shape = {std::uint64_t(st.cells[2]), std::uint64_t(st.cells[1]),
                                                   std::uint64_t(st.cells[0]), std::uint64_t(ndof)};
-  if (rank == 0) std::filesystem::create_directories(m_rc.output);
-  MPI_Barrier(m_comm);
+  core::create_output_dir(m_comm, m_rc.output);
 
   io::Checkpointer ckpt(m_comm, m_rc.checkpoint_dir(), "continuum", m_rc.checkpoint_keep);
   Averages avg;

@@ -1,9 +1,12 @@
 #include "core/run_control.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <string>
+#include <system_error>
 
 #include "core/error.hpp"
+#include "core/log.hpp"
 
 namespace core {
 
@@ -39,6 +42,18 @@ bool restart_discards_window(long long done, long long held, long long transient
   throw Error("-" + std::string(option) + " " + std::to_string(transient) + ": the checkpoint after " +
               std::to_string(done) + " averaged the last " + std::to_string(held) +
               "; a restart may keep the transient or end it at or after " + std::to_string(done));
+}
+
+void create_output_dir(MPI_Comm comm, const std::string& dir) {
+  int ok = 1;
+  std::string why;
+  if (comm_rank(comm) == 0) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) ok = 0, why = ec.message();
+  }
+  MPI_Bcast(&ok, 1, MPI_INT, 0, comm);
+  if (!ok) throw Error("cannot create the output directory " + dir + (why.empty() ? "" : ": " + why));
 }
 
 }  // namespace core

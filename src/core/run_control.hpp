@@ -3,6 +3,8 @@
 // keep. Declared once here (options -output, -restart, -checkpoint_keep, -progress_interval) so that
 // every model and every job script (jobs/) uses the same names. Cadences (every how many steps or
 // cycles to checkpoint or write fields) are the models' own options, in their own units.
+#include <mpi.h>
+
 #include <string>
 
 #include "core/parameters.hpp"
@@ -21,6 +23,10 @@ struct RunControl {
   std::string results_path() const { return output + "/results.h5"; }
   std::string checkpoint_dir() const { return output + "/checkpoints"; }
 };
+
+// Creates the output directory `dir` (and its parents) on rank 0 of comm; collective. A failure is a
+// core::Error on every rank, naming the directory and the reason.
+void create_output_dir(MPI_Comm comm, const std::string& dir);
 
 // A restart may extend a run (more averaged units) or move its transient later. The averaging window
 // restored from a checkpoint written after `done` units (cycles or steps) holds `held` units, the last

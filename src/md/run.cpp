@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <optional>
 #include <string>
 
@@ -28,18 +27,6 @@ std::vector<const core::ParamTable*> tables() {
 }
 
 namespace {
-
-void make_dir(MPI_Comm comm, const std::string& dir) {
-  int ok = 1;
-  std::string why;
-  if (core::comm_rank(comm) == 0) {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) ok = 0, why = ec.message();
-  }
-  MPI_Bcast(&ok, 1, MPI_INT, 0, comm);
-  if (!ok) throw core::Error("cannot create the output directory " + dir + (why.empty() ? "" : ": " + why));
-}
 
 void mean_and_sem(const std::vector<double>& v, double& mean, double& sem) {
   mean = sem = 0;
@@ -163,7 +150,7 @@ RunResult run(MPI_Comm comm, const core::Config& cfg) {
     series_box.emplace(io::Series::reopen(comm, rc.results_path(), samples, "md", cfg));
     core::info(comm, "md: restarted from %s at cycle %lld", info.path.c_str(), cycle);
   } else {
-    make_dir(comm, rc.output);
+    core::create_output_dir(comm, rc.output);
     const double z0 = set.init_height > 0 ? set.init_height : (plate ? 2 * scene.amplitude + 0.55 : 0.5);
     InitialState s =
         loose_packing(scene.lx, scene.ly, scene.particles, z0, set.init_temperature, scene.seed, set.init_spacing);

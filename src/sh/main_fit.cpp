@@ -217,7 +217,7 @@ int main(int argc, char** argv) {
     fs.onset = onset;
     const sh::FitResult r = sh::fit(noise, curves, data, fs);
 
-    std::filesystem::create_directories(rc.output);
+    core::create_output_dir(comm, rc.output);
     io::H5File h = io::H5File::create(comm, rc.output + "/fit.h5");
     io::write_provenance(h, "fit", cfg);
     h.create_group("/fit");

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <optional>
 #include <string>
 
@@ -46,18 +45,6 @@ void mean_and_sem(const std::vector<double>& x, double& mean, double& sem) {
 }
 
 namespace {
-
-void make_dir(MPI_Comm comm, const std::string& dir) {
-  int ok = 1;
-  std::string why;
-  if (core::comm_rank(comm) == 0) {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) ok = 0, why = ec.message();
-  }
-  MPI_Bcast(&ok, 1, MPI_INT, 0, comm);
-  if (!ok) throw core::Error("cannot create the output directory " + dir + (why.empty() ? "" : ": " + why));
-}
 
 // The local spectrum columns packed as [cols][ny][2] doubles (global order along the first axis).
 std::vector<double> pack(const SlabFft& fft, const Complex* spec) {
@@ -120,7 +107,7 @@ RunResult run(MPI_Comm comm, const core::Config& cfg, const std::function<void(s
     series_box.emplace(io::Series::reopen(comm, rc.results_path(), samples, "sh", cfg));
     core::info(comm, "sh: restarted from %s at step %lld", info.path.c_str(), static_cast<long long>(info.counter));
   } else {
-    make_dir(comm, rc.output);
+    core::create_output_dir(comm, rc.output);
     if (set.initial == Initial::stripes)
       solver.set_stripes(set.init_amplitude, set.init_mode);
     else

@@ -29,6 +29,15 @@ add_mpi_test(NAME continuum.main.initial_mode_needs_columns NP 1 COMMAND shaker-
 set_tests_properties(continuum.main.initial_mode_needs_columns PROPERTIES PASS_REGULAR_EXPRESSION
                      "option -cont_initial_mode = 3: a lateral mode needs -cont_lateral resolved and 2 m below the 6 columns along x")
 
+# An output directory that cannot be created is one clean error on every rank (it was rank 0's raw
+# filesystem exception and an MPI_Abort), here below a regular file.
+add_mpi_test(NAME continuum.main.output_dir_not_creatable.np2 NP 2 COMMAND shaker-continuum -lx 12 -ly 12 -cont_dz 1
+             -cont_height 20 -transient_cycles 1 -average_cycles 0
+             -output ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt/out LABELS unit mpi)
+set_tests_properties(continuum.main.output_dir_not_creatable.np2 PROPERTIES PASS_REGULAR_EXPRESSION
+                     "error: cannot create the output directory .*CMakeLists.txt/out: Not a directory")
+set_tests_properties(continuum.main.output_dir_not_creatable.np2 PROPERTIES FAIL_REGULAR_EXPRESSION "MPI_ABORT")
+
 # tools/compare_profiles.py (MD vs continuum profiles) on synthetic input with known answers.
 add_test(NAME continuum.compare_profiles COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_compare_profiles.py)
 set_tests_properties(continuum.compare_profiles PROPERTIES LABELS unit)
