@@ -142,10 +142,17 @@ void SlabFft::columns_to_rows(const Complex* cols) {
               std::size_t(m_rows.count), m_rows.count, m_all_cols[p].count);
 }
 
-void SlabFft::forward(Complex* spec) {
-  for (int jl = 0; jl < m_rows.count; ++jl)
-    fftw_execute_dft_r2c(m_r2c, m_real.data() + std::size_t(jl) * m_rstride,
-                         fc(m_rowc.data() + std::size_t(jl) * m_cstride));
+void SlabFft::row_r2c(int jl) {
+  fftw_execute_dft_r2c(m_r2c, m_real.data() + std::size_t(jl) * m_rstride,
+                       fc(m_rowc.data() + std::size_t(jl) * m_cstride));
+}
+
+void SlabFft::row_c2r(int jl) {
+  fftw_execute_dft_c2r(m_c2r, fc(m_rowc.data() + std::size_t(jl) * m_cstride),
+                       m_real.data() + std::size_t(jl) * m_rstride);
+}
+
+void SlabFft::finish_forward(Complex* spec) {
   rows_to_columns(spec);
   for (int ml = 0; ml < m_cols.count; ++ml) {
     fftw_complex* c = fc(spec + std::size_t(ml) * m_sstride);
@@ -161,6 +168,18 @@ void SlabFft::forward(Complex* spec) {
   }
 }
 
+void SlabFft::start_backward(const Complex* spec) {
+  for (int ml = 0; ml < m_cols.count; ++ml)
+    fftw_execute_dft(m_cbwd, fc(spec + std::size_t(ml) * m_sstride),
+                     fc(m_colwork.data() + std::size_t(ml) * m_sstride));
+  columns_to_rows(m_colwork.data());
+}
+
+void SlabFft::forward(Complex* spec) {
+  for (int jl = 0; jl < m_rows.count; ++jl) row_r2c(jl);
+  finish_forward(spec);
+}
+
 void make_hermitian(Complex* c, int n) {
   c[0] = Complex(c[0].real(), 0.0);
   c[n / 2] = Complex(c[n / 2].real(), 0.0);
@@ -172,13 +191,29 @@ void make_hermitian(Complex* c, int n) {
 }
 
 void SlabFft::backward(const Complex* spec) {
-  for (int ml = 0; ml < m_cols.count; ++ml)
-    fftw_execute_dft(m_cbwd, fc(spec + std::size_t(ml) * m_sstride),
-                     fc(m_colwork.data() + std::size_t(ml) * m_sstride));
-  columns_to_rows(m_colwork.data());
-  for (int jl = 0; jl < m_rows.count; ++jl)
-    fftw_execute_dft_c2r(m_c2r, fc(m_rowc.data() + std::size_t(jl) * m_cstride),
-                         m_real.data() + std::size_t(jl) * m_rstride);
+  start_backward(spec);
+  for (int jl = 0; jl < m_rows.count; ++jl) row_c2r(jl);
+}
+
+void SlabFft::round_trip(const Complex* in, Complex* out, RowOp op, void* ctx) {
+  start_backward(in);
+  // Row by row (c2r, op, r2c) when the local real field would not stay in cache between passes (256 KiB:
+  // half an L2 of the machines measured); below that, each pass over all rows is faster (42^2: the
+  // interleaved rows were ~1.5 % slower, 1024^2: 0.1 FFT pair faster; docs/benchmarks.md).
+  const std::size_t field_bytes = std::size_t(m_rows.count) * std::size_t(m_nx) * sizeof(double);
+  auto row = [&](int jl) { return m_real.data() + std::size_t(jl) * m_rstride; };
+  if (field_bytes > (std::size_t(256) << 10)) {
+    for (int jl = 0; jl < m_rows.count; ++jl) {
+      row_c2r(jl);
+      op(ctx, row(jl), m_nx);
+      row_r2c(jl);
+    }
+  } else {
+    for (int jl = 0; jl < m_rows.count; ++jl) row_c2r(jl);
+    for (int jl = 0; jl < m_rows.count; ++jl) op(ctx, row(jl), m_nx);
+    for (int jl = 0; jl < m_rows.count; ++jl) row_r2c(jl);
+  }
+  finish_forward(out);
 }
 
 std::vector<double> SlabFft::local_rows() const {

@@ -64,6 +64,12 @@ class SlabFft {
 
   void forward(Complex* spec);         // spec = DFT(real()); real() is preserved
   void backward(const Complex* spec);  // real() = unnormalised inverse DFT(spec); spec is preserved
+  // out = DFT(op(unnormalised inverse DFT(in))) with op applied to each real row (x fastest, nx values):
+  // backward(in), op on every row of real(), forward(out), with the same bits; on a local field too
+  // large for the cache, row by row (c2r, op, r2c while the row is in cache) instead of three passes
+  // over the whole real field. real() holds op's rows afterwards. in and out may be the same array.
+  using RowOp = void (*)(void* ctx, double* row, int nx);
+  void round_trip(const Complex* in, Complex* out, RowOp op, void* ctx);
 
   // The local real rows packed without padding (rows() * nx values, x fastest), and the whole field
   // gathered in natural order on rank `root` (empty elsewhere).
@@ -73,6 +79,10 @@ class SlabFft {
  private:
   void rows_to_columns(Complex* spec);        // m_rowc -> spec (transpose)
   void columns_to_rows(const Complex* cols);  // cols -> m_rowc (transpose)
+  void row_r2c(int jl);                       // m_real row jl -> m_rowc row jl
+  void row_c2r(int jl);                       // m_rowc row jl -> m_real row jl
+  void finish_forward(Complex* spec);         // m_rowc -> spec: transpose, column c2c, Hermitian columns
+  void start_backward(const Complex* spec);   // spec -> m_rowc: column c2c, transpose
 
   MPI_Comm m_comm;
   int m_size = 1, m_rank = 0;

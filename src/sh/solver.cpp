@@ -145,12 +145,19 @@ void cube_row(Isa isa, double* r, int n, double inv_n) {
 }  // namespace
 
 void Solver::nonlinear(Complex* out) {
-  m_fft.backward(m_psi.data());
-  const double inv_n = 1.0 / double(m_set.grid.points());
-  const int nx = m_set.grid.nx;
-  for (int jl = 0; jl < m_fft.rows(); ++jl)
-    cube_row(m_set.isa, m_fft.real() + std::size_t(jl) * m_fft.real_stride(), nx, inv_n);
-  m_fft.forward(out);
+  // -psi^3 row by row between each row's c2r and r2c (the row stays in cache; the same bits as the
+  // cube over the whole field between backward() and forward()).
+  struct Cube {
+    Isa isa;
+    double inv_n;
+  } cube{m_set.isa, 1.0 / double(m_set.grid.points())};
+  m_fft.round_trip(
+      m_psi.data(), out,
+      [](void* ctx, double* row, int nx) {
+        const Cube& c = *static_cast<const Cube*>(ctx);
+        cube_row(c.isa, row, nx, c.inv_n);
+      },
+      &cube);
 }
 
 namespace {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "core/rng.hpp"
@@ -100,6 +101,44 @@ TEST(SlabFft, RoundTripIsNxNyTimesIdentity) {
       worst = std::max(worst, std::fabs(fft.real()[jl * fft.real_stride() + i] / (nx * ny) -
                                         field_value(i, fft.row_start() + jl, nx)));
   EXPECT_LT(worst, 1e-14);
+}
+
+TEST(SlabFft, FusedRoundTripEqualsBackwardRowOpForward) {
+  // round_trip(in, out, op) = backward(in), op on every real row, forward(out), bit for bit (the op
+  // here a nonlinear map coupling neighbours, so that a row applied twice or skipped would show), with
+  // in and out distinct and the same array; on however many ranks the test runs (1 and 2 in the
+  // suite); 42^2 takes the three passes, 512 x 256 (1 MiB of rows, 512 KiB per rank on 2) the row-by-row path.
+  for (const auto& [nx, ny] : {std::pair{42, 42}, std::pair{512, 256}}) {
+    struct Ctx {
+      int calls = 0;
+    };
+    auto op = [](void* ctx, double* row, int n) {
+      auto& c = *static_cast<Ctx*>(ctx);
+      for (int i = 0; i < n; ++i) row[i] = -row[i] * row[i] * row[i] * 1e-6 + 0.25 * row[(i + 1) % n];
+      ++c.calls;
+    };
+    sh::SlabFft fft(MPI_COMM_WORLD, nx, ny);
+    fill(fft);
+    auto in = fft.make_spectrum();
+    fft.forward(in.data());
+    // Reference: the separate passes.
+    auto ref = fft.make_spectrum();
+    fft.backward(in.data());
+    Ctx c0;
+    for (int jl = 0; jl < fft.rows(); ++jl) op(&c0, fft.real() + jl * fft.real_stride(), nx);
+    fft.forward(ref.data());
+    const std::size_t n = fft.spec_size();
+    auto out = fft.make_spectrum();
+    Ctx c1;
+    fft.round_trip(in.data(), out.data(), op, &c1);
+    EXPECT_EQ(c1.calls, fft.rows());
+    EXPECT_EQ(std::memcmp(out.data(), ref.data(), sizeof(Complex) * n), 0);
+    fft.round_trip(in.data(), in.data(), op, &c1);  // in place
+    EXPECT_EQ(std::memcmp(in.data(), ref.data(), sizeof(Complex) * n), 0);
+    double norm = 0;
+    for (std::size_t i = 0; i < n; ++i) norm += std::norm(ref[i]);
+    EXPECT_GT(norm, 0.0);
+  }
 }
 
 TEST(SlabFft, OneRankEqualsAllRanksBitForBit) {
