@@ -23,7 +23,7 @@ bool converged(double lo, double hi) {
 // Newton leaves the bracket or fails to halve it. Returns the end of the final bracket on the flo side.
 // f and f' of the plate come from one sincos of the phase, and f(lo), f'(lo) are kept from the point
 // that became lo: the same values as evaluating them afresh each iteration (as this function did
-// before), with a third of the trigonometric calls.
+// before), with fewer trigonometric calls (perf: sin and cos 9.6 % of an MD run, 7.6 % with this).
 template <class FDF>
 double bracketed_root(FDF fdf, double lo, double hi, double flo, double dlo) {
   const bool pos = flo > 0;

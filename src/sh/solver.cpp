@@ -145,8 +145,8 @@ void cube_row(Isa isa, double* r, int n, double inv_n) {
 }  // namespace
 
 void Solver::nonlinear(Complex* out) {
-  // -psi^3 row by row between each row's c2r and r2c (the row stays in cache; the same bits as the
-  // cube over the whole field between backward() and forward()).
+  // -psi^3 on each real row inside SlabFft::round_trip (row by row between the row transforms on large
+  // fields; the same bits as the cube over the whole field between backward() and forward()).
   struct Cube {
     Isa isa;
     double inv_n;
