@@ -173,8 +173,12 @@ struct ColumnArgs {
   const double *e, *q, *qp, *sd;
 };
 
+// Always inlined, so that in the AVX2 kernel's tail it is VEX code too: as a separate function GCC 12
+// reached it by a tail jump without vzeroupper, and its legacy-SSE instructions then ran with the upper
+// halves of the ymm registers dirty, which cost as much as the other 40 modes of a 42-mode column
+// (measured 2026-12-21: the same scalar tail compiled for AVX2 is as fast as the vector pair).
 template <bool Prev, bool Noise>
-void update_generic(const ColumnArgs& c, int n0) {
+[[gnu::always_inline]] inline void update_generic(const ColumnArgs& c, int n0) {
   for (int n = n0; n < c.ny; ++n) {
     double re = c.e[n] * c.psi[n].real() + c.q[n] * c.nl[n].real();
     double im = c.e[n] * c.psi[n].imag() + c.q[n] * c.nl[n].imag();
@@ -250,9 +254,9 @@ __attribute__((target("avx2"), always_inline)) inline __m256d pair_coef(const do
   return _mm256_set_m128d(_mm_unpackhi_pd(v, v), _mm_unpacklo_pd(v, v));
 }
 
-// 4 modes per iteration as two vectors of 2 modes, then a last pair: a column's update never leaves
-// the vector unit (the scalar tail for the last 2 of 42 modes cost as much as the other 40 in the
-// solver, 2026-12-21: 3.8 of 21.6 us per 42^2 step went to the update, 0.9 with the pair).
+// 4 modes per iteration as two vectors of 2 modes, then a last pair (the scalar tail for the last 2 of
+// 42 modes, reached as legacy-SSE code, cost as much as the other 40: 3.8 of 21.6 us per 42^2 step
+// went to the update, 0.9 with the pair; see update_generic).
 template <bool Prev, bool Noise>
 __attribute__((target("avx2"))) void update_avx2(const ColumnArgs& c) {
   double* psi = reinterpret_cast<double*>(c.psi);
