@@ -1,11 +1,11 @@
 #include "continuum/field_writer.hpp"
 
 #include <cstdio>
-#include <filesystem>
 #include <vector>
 
 #include "core/error.hpp"
 #include "core/log.hpp"
+#include "core/run_control.hpp"
 #include "io/h5file.hpp"
 #include "io/provenance.hpp"
 #include "io/xdmf.hpp"
@@ -16,9 +16,7 @@ FieldWriter::FieldWriter(MPI_Comm comm, std::string dir, const core::Config& con
     : m_comm(comm), m_dir(std::move(dir)), m_config(config) {}
 
 std::string FieldWriter::write(const Solver& solver, const core::Scene& scene, long long cycle) {
-  namespace fs = std::filesystem;
-  if (core::comm_rank(m_comm) == 0) fs::create_directories(m_dir);
-  MPI_Barrier(m_comm);
+  core::create_output_dir(m_comm, m_dir, "fields directory");
   char name[64];
   std::snprintf(name, sizeof name, "fields-%09lld", cycle);
   const std::string h5 = m_dir + "/" + name + ".h5";

@@ -44,7 +44,7 @@ bool restart_discards_window(long long done, long long held, long long transient
               "; a restart may keep the transient or end it at or after " + std::to_string(done));
 }
 
-void create_output_dir(MPI_Comm comm, const std::string& dir) {
+void create_output_dir(MPI_Comm comm, const std::string& dir, const std::string& what) {
   int ok = 1;
   std::string why;
   if (comm_rank(comm) == 0) {
@@ -53,7 +53,7 @@ void create_output_dir(MPI_Comm comm, const std::string& dir) {
     if (ec) ok = 0, why = ec.message();
   }
   MPI_Bcast(&ok, 1, MPI_INT, 0, comm);
-  if (!ok) throw Error("cannot create the output directory " + dir + (why.empty() ? "" : ": " + why));
+  if (!ok) throw Error("cannot create the " + what + " " + dir + (why.empty() ? "" : ": " + why));
 }
 
 }  // namespace core

@@ -24,9 +24,9 @@ struct RunControl {
   std::string checkpoint_dir() const { return output + "/checkpoints"; }
 };
 
-// Creates the output directory `dir` (and its parents) on rank 0 of comm; collective. A failure is a
-// core::Error on every rank, naming the directory and the reason.
-void create_output_dir(MPI_Comm comm, const std::string& dir);
+// Creates the directory `dir` (and its parents) on rank 0 of comm; collective. A failure is a
+// core::Error on every rank: "cannot create the <what> <dir>: <reason>".
+void create_output_dir(MPI_Comm comm, const std::string& dir, const std::string& what = "output directory");
 
 // A restart may extend a run (more averaged units) or move its transient later. The averaging window
 // restored from a checkpoint written after `done` units (cycles or steps) holds `held` units, the last

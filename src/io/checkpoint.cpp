@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/run_control.hpp"
 #include "io/provenance.hpp"
 
 namespace io {
@@ -79,7 +80,7 @@ Checkpointer::Checkpointer(MPI_Comm comm, std::string dir, std::string model, in
   if (keep < 0) throw core::Error("checkpoint keep count must be >= 0 (0 keeps all), got " + std::to_string(keep));
   if (m_model.empty() || m_model.find('/') != std::string::npos)
     throw core::Error("invalid checkpoint model name '" + m_model + "'");
-  if (m_dir.empty()) m_dir = ".";
+  if (m_dir.empty()) m_dir.push_back('.');  // (not = ".": GCC 12 warns falsely, -Wrestrict, PR 105329)
 }
 
 std::string Checkpointer::path_for(long long counter) const {
@@ -94,15 +95,7 @@ CheckpointInfo Checkpointer::write(long long counter, const core::Config& config
   const std::string final_path = path_for(counter);
   const std::string tmp = final_path + ".tmp";
   const bool root = rank_of(m_comm) == 0;
-  {
-    std::string err;
-    if (root) {
-      std::error_code ec;
-      fs::create_directories(m_dir, ec);
-      if (ec) err = "cannot create checkpoint directory " + m_dir + ": " + ec.message();
-    }
-    agree_on_error(m_comm, err);
-  }
+  core::create_output_dir(m_comm, m_dir, "checkpoint directory");
 
   H5File f = H5File::create(m_comm, tmp);
   try {

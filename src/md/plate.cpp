@@ -1,6 +1,7 @@
 #include "md/plate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <utility>
@@ -106,26 +107,23 @@ double Plate::contact_fixed(double z0, double vz, double t0, double g, double r)
 
 double Plate::contact_sinusoidal(double z0, double vz, double t0, double g, double r) const {
   const double A = m_amp, w = m_omega;
-  auto h = [&](double t) {
+  // h = z - r - z_p and its first two derivatives at t, from one sincos of the phase.
+  auto derivs = [&](double t) {
     const double tau = t - t0;
-    return (z0 + vz * tau - 0.5 * g * tau * tau) - r - A * (1.0 + std::sin(phase(t)));
-  };
-  auto dh = [&](double t) { return (vz - g * (t - t0)) - A * w * std::cos(phase(t)); };
-  // {h, h'} and {h', h''} from one sincos (the same values as the separate calls above).
-  auto sc = [&](double t) {
     double sn, cs;
     sincos(phase(t), &sn, &cs);
-    return std::pair<double, double>(sn, cs);
+    return std::array<double, 3>{(z0 + vz * tau - 0.5 * g * tau * tau) - r - A * (1.0 + sn),
+                                 (vz - g * tau) - A * w * cs, -g + A * w * w * sn};
   };
+  auto h = [&](double t) { return derivs(t)[0]; };
+  auto dh = [&](double t) { return derivs(t)[1]; };
   auto h_dh = [&](double t) {
-    const double tau = t - t0;
-    const auto [sn, cs] = sc(t);
-    return std::pair<double, double>((z0 + vz * tau - 0.5 * g * tau * tau) - r - A * (1.0 + sn),
-                                     (vz - g * tau) - A * w * cs);
+    const auto d = derivs(t);
+    return std::pair<double, double>(d[0], d[1]);
   };
   auto dh_d2h = [&](double t) {
-    const auto [sn, cs] = sc(t);
-    return std::pair<double, double>((vz - g * (t - t0)) - A * w * cs, -g + A * w * w * sn);
+    const auto d = derivs(t);
+    return std::pair<double, double>(d[1], d[2]);
   };
 
   // Latest possible contact: the particle's centre reaches r above z = 0 (the plate's lowest point).
