@@ -58,7 +58,7 @@ SlabFft::SlabFft(MPI_Comm comm, int nx, int ny) : m_comm(comm), m_nx(nx), m_ny(n
   m_sstride = round_up(std::size_t(ny), buffer_alignment / sizeof(Complex));
   m_real = AlignedBuffer<double>(std::max<std::size_t>(1, std::size_t(m_rows.count)) * m_rstride);
   m_rowc = AlignedBuffer<Complex>(std::max<std::size_t>(1, std::size_t(m_rows.count)) * m_cstride);
-  m_colwork = AlignedBuffer<Complex>(std::max<std::size_t>(1, std::size_t(m_cols.count)) * m_sstride);
+  m_colwork = AlignedBuffer<Complex>(std::size_t(kCols) * m_sstride);
 
   if (m_size > 1) {
     m_fwd_counts.resize(m_size);
@@ -92,7 +92,10 @@ SlabFft::SlabFft(MPI_Comm comm, int nx, int ny) : m_comm(comm), m_nx(nx), m_ny(n
   AlignedBuffer<Complex> probe(m_sstride);
   m_r2c = fftw_plan_dft_r2c_1d(nx, m_real.data(), fc(m_rowc.data()), FFTW_ESTIMATE);
   m_c2r = fftw_plan_dft_c2r_1d(nx, fc(m_rowc.data()), m_real.data(), FFTW_ESTIMATE);
-  m_cfwd = fftw_plan_dft_1d(ny, fc(m_colwork.data()), fc(m_colwork.data()), FFTW_FORWARD, FFTW_ESTIMATE);
+  // Both column transforms out of place: FFTW's in-place plans for lengths such as 42, 84, 126 buffer
+  // through a heap block allocated on every execution (dft-buffered; ~10 % of a 42^2 step in malloc and
+  // free), its out-of-place plans of the same lengths do not.
+  m_cfwd = fftw_plan_dft_1d(ny, fc(m_colwork.data()), fc(probe.data()), FFTW_FORWARD, FFTW_ESTIMATE);
   m_cbwd = fftw_plan_dft_1d(ny, fc(probe.data()), fc(m_colwork.data()), FFTW_BACKWARD, FFTW_ESTIMATE);
   if (!m_r2c || !m_c2r || !m_cfwd || !m_cbwd) throw core::Error("FFTW planning failed for the SH grid", false);
 }
@@ -104,9 +107,19 @@ SlabFft::~SlabFft() {
   fftw_destroy_plan(m_cbwd);
 }
 
+// The transposes are fused with the column transforms: a block of kCols columns is gathered into the
+// small m_colwork buffer (kept in cache) and transformed out of place into the spectrum, or transformed
+// out of the spectrum into it and then scattered, so the spectrum is touched once per direction instead
+// of twice (transpose, then a separate c2c pass over the whole field). Same plans, same bits.
 void SlabFft::rows_to_columns(Complex* spec) {
+  const std::size_t cs = m_sstride;
   if (m_size == 1) {
-    transpose(spec, m_sstride, m_rowc.data(), m_cstride, m_cols.count, m_rows.count);
+    for (int c0 = 0; c0 < m_cols.count; c0 += kCols) {
+      const int nc = std::min(kCols, m_cols.count - c0);
+      transpose(m_colwork.data(), cs, m_rowc.data() + c0, m_cstride, nc, m_rows.count);
+      for (int b = 0; b < nc; ++b)
+        fftw_execute_dft(m_cfwd, fc(m_colwork.data() + b * cs), fc(spec + std::size_t(c0 + b) * cs));
+    }
     return;
   }
   for (int q = 0; q < m_size; ++q)
@@ -114,26 +127,34 @@ void SlabFft::rows_to_columns(Complex* spec) {
               m_cstride, m_all_cols[q].count, m_rows.count);
   MPI_Alltoallv(m_send.data(), m_fwd_counts.data(), m_fwd_displs.data(), MPI_DOUBLE, m_recv.data(),
                 m_fwd_rcounts.data(), m_fwd_rdispls.data(), MPI_DOUBLE, m_comm);
-  for (int p = 0; p < m_size; ++p) {
-    const Complex* src = m_recv.data() + m_fwd_rdispls[p] / 2;
-    const int nr = m_all_rows[p].count;
-    for (int ml = 0; ml < m_cols.count; ++ml)
-      std::memcpy(static_cast<void*>(spec + std::size_t(ml) * m_sstride + m_all_rows[p].start),
-                  src + std::size_t(ml) * nr, sizeof(Complex) * nr);
+  for (int ml = 0; ml < m_cols.count; ++ml) {
+    for (int p = 0; p < m_size; ++p) {
+      const int nr = m_all_rows[p].count;
+      std::memcpy(static_cast<void*>(m_colwork.data() + m_all_rows[p].start),
+                  m_recv.data() + m_fwd_rdispls[p] / 2 + std::size_t(ml) * nr, sizeof(Complex) * nr);
+    }
+    fftw_execute_dft(m_cfwd, fc(m_colwork.data()), fc(spec + std::size_t(ml) * cs));
   }
 }
 
-void SlabFft::columns_to_rows(const Complex* cols) {
+void SlabFft::columns_to_rows(const Complex* spec) {
+  const std::size_t cs = m_sstride;
   if (m_size == 1) {
-    transpose(m_rowc.data(), m_cstride, cols, m_sstride, m_rows.count, m_cols.count);
+    for (int c0 = 0; c0 < m_cols.count; c0 += kCols) {
+      const int nc = std::min(kCols, m_cols.count - c0);
+      for (int b = 0; b < nc; ++b)
+        fftw_execute_dft(m_cbwd, fc(spec + std::size_t(c0 + b) * cs), fc(m_colwork.data() + b * cs));
+      transpose(m_rowc.data() + c0, m_cstride, m_colwork.data(), cs, m_rows.count, nc);
+    }
     return;
   }
-  for (int q = 0; q < m_size; ++q) {
-    Complex* dst = m_send.data() + m_bwd_displs[q] / 2;
-    const int nr = m_all_rows[q].count;
-    for (int ml = 0; ml < m_cols.count; ++ml)
-      std::memcpy(static_cast<void*>(dst + std::size_t(ml) * nr),
-                  cols + std::size_t(ml) * m_sstride + m_all_rows[q].start, sizeof(Complex) * nr);
+  for (int ml = 0; ml < m_cols.count; ++ml) {
+    fftw_execute_dft(m_cbwd, fc(spec + std::size_t(ml) * cs), fc(m_colwork.data()));
+    for (int q = 0; q < m_size; ++q) {
+      const int nr = m_all_rows[q].count;
+      std::memcpy(static_cast<void*>(m_send.data() + m_bwd_displs[q] / 2 + std::size_t(ml) * nr),
+                  m_colwork.data() + m_all_rows[q].start, sizeof(Complex) * nr);
+    }
   }
   MPI_Alltoallv(m_send.data(), m_bwd_counts.data(), m_bwd_displs.data(), MPI_DOUBLE, m_recv.data(),
                 m_bwd_rcounts.data(), m_bwd_rdispls.data(), MPI_DOUBLE, m_comm);
@@ -154,10 +175,6 @@ void SlabFft::row_c2r(int jl) {
 
 void SlabFft::finish_forward(Complex* spec) {
   rows_to_columns(spec);
-  for (int ml = 0; ml < m_cols.count; ++ml) {
-    fftw_complex* c = fc(spec + std::size_t(ml) * m_sstride);
-    fftw_execute_dft(m_cfwd, c, c);
-  }
   // The kx = 0 and kx = nx/2 columns are the c2c transforms of real sequences, Hermitian only to
   // rounding. Their anti-Hermitian part is invisible in real space (c2r drops it), so nothing
   // nonlinear controls it, and under a growing mode (L_k > 0) it grows like e^{L t} from 1e-16 until it
@@ -166,13 +183,6 @@ void SlabFft::finish_forward(Complex* spec) {
     const int m = m_cols.start + ml;
     if (m == 0 || 2 * m == m_nx) make_hermitian(spec + std::size_t(ml) * m_sstride, m_ny);
   }
-}
-
-void SlabFft::start_backward(const Complex* spec) {
-  for (int ml = 0; ml < m_cols.count; ++ml)
-    fftw_execute_dft(m_cbwd, fc(spec + std::size_t(ml) * m_sstride),
-                     fc(m_colwork.data() + std::size_t(ml) * m_sstride));
-  columns_to_rows(m_colwork.data());
 }
 
 void SlabFft::forward(Complex* spec) {
@@ -191,12 +201,12 @@ void make_hermitian(Complex* c, int n) {
 }
 
 void SlabFft::backward(const Complex* spec) {
-  start_backward(spec);
+  columns_to_rows(spec);
   for (int jl = 0; jl < m_rows.count; ++jl) row_c2r(jl);
 }
 
 void SlabFft::round_trip(const Complex* in, Complex* out, RowOp op, void* ctx) {
-  start_backward(in);
+  columns_to_rows(in);
   // Row by row (c2r, op, r2c) when the local real field would not stay in cache between passes (256 KiB:
   // half an L2 of the machines measured); below that, each pass over all rows is faster (42^2: the
   // interleaved rows were ~1.5 % slower, 1024^2: 0.1 FFT pair faster; docs/benchmarks.md).

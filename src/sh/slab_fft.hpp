@@ -77,12 +77,11 @@ class SlabFft {
   std::vector<double> gather_real(int root = 0) const;
 
  private:
-  void rows_to_columns(Complex* spec);        // m_rowc -> spec (transpose)
-  void columns_to_rows(const Complex* cols);  // cols -> m_rowc (transpose)
+  void rows_to_columns(Complex* spec);        // m_rowc -> spec: transpose and column c2c
+  void columns_to_rows(const Complex* spec);  // spec -> m_rowc: column c2c and transpose
   void row_r2c(int jl);                       // m_real row jl -> m_rowc row jl
   void row_c2r(int jl);                       // m_rowc row jl -> m_real row jl
   void finish_forward(Complex* spec);         // m_rowc -> spec: transpose, column c2c, Hermitian columns
-  void start_backward(const Complex* spec);   // spec -> m_rowc: column c2c, transpose
 
   MPI_Comm m_comm;
   int m_size = 1, m_rank = 0;
@@ -92,7 +91,8 @@ class SlabFft {
   std::size_t m_rstride, m_cstride, m_sstride;
   AlignedBuffer<double> m_real;      // rows x rstride
   AlignedBuffer<Complex> m_rowc;     // rows x cstride: r2c output / c2r input
-  AlignedBuffer<Complex> m_colwork;  // cols x sstride: backward c2c output
+  static constexpr int kCols = 8;    // columns per block of the fused transpose + column c2c
+  AlignedBuffer<Complex> m_colwork;  // kCols x sstride: the column transforms' out-of-place side
   std::vector<Complex> m_send, m_recv;
   std::vector<int> m_fwd_counts, m_fwd_displs, m_bwd_counts, m_bwd_displs;  // in doubles
   std::vector<int> m_fwd_rcounts, m_fwd_rdispls, m_bwd_rcounts, m_bwd_rdispls;

@@ -376,8 +376,8 @@ TEST(ShNoise, ManyColumnsAtOnceEqualColumnByColumn) {
 
 TEST(ShNoise, SolverGivesTheSameBitsWithEveryKernel) {
   // The whole noisy step (noise kernel and update kernel) with each instruction set this CPU has:
-  // every scheme, de-aliasing, both generators, a column length that is not a multiple of 4 (42) and
-  // one that is (24 x 16).
+  // every scheme, de-aliasing, both generators, and spectral columns of n_y/2 + 1 = 22, 9 and 11 modes
+  // (the vector kernels' tails of 2, 1 and 3 modes: the AVX2 pair and scalar tails, the AVX-512 masks).
   struct Case {
     sh::Scheme scheme;
     bool dealias;
@@ -388,7 +388,8 @@ TEST(ShNoise, SolverGivesTheSameBitsWithEveryKernel) {
                         {Scheme::etd2, false, sh::NoiseGenerator::philox4x32, shtest::two_wavelengths()},
                         {Scheme::semi_implicit, false, sh::NoiseGenerator::philox4x32, shtest::two_wavelengths()},
                         {Scheme::etd1, true, sh::NoiseGenerator::philox4x32, shtest::grid(24, 16, 8.0, 6.0)},
-                        {Scheme::etd2, false, sh::NoiseGenerator::philox4x64, shtest::grid(24, 16, 8.0, 6.0)}};
+                        {Scheme::etd2, false, sh::NoiseGenerator::philox4x64, shtest::grid(24, 16, 8.0, 6.0)},
+                        {Scheme::etd1, false, sh::NoiseGenerator::philox4x32, shtest::grid(14, 20, 5.0, 7.0)}};
   for (const Case& c : cases) {
     auto set = shtest::settings(c.grid, 0.15, 1.2e-2, 0.5, c.scheme, 9);
     set.dealias = c.dealias;
