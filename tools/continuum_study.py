@@ -59,10 +59,11 @@ STUDIES = {
                 ("ssp2 C=0.8", "-cont_scheme ssp2 -cont_cfl 0.8"),
                 ("ssp2 C=0.4", "-cont_scheme ssp2 -cont_cfl 0.4"),
                 ("ssp2 C=0.4 f=0.2", "-cont_scheme ssp2 -cont_cfl 0.4 -cont_cooling_fraction 0.2"),
-                ("ssp3 C=1.6", "-cont_scheme ssp3 -cont_cfl 1.6"),
-                ("ssp3 C=1.0", "-cont_scheme ssp3 -cont_cfl 1.0"),
-                ("ssp3 C=0.5", "-cont_scheme ssp3 -cont_cfl 0.5"),
-                ("ref ssp3 C=0.1 f=0.01", "-cont_scheme ssp3 -cont_cfl 0.1 -cont_cooling_fraction 0.01")],
+                ("ssp3 C=1.6", "-cont_scheme ssp3 -cont_stages 4 -cont_cfl 1.6"),
+                ("ssp3 C=1.0", "-cont_scheme ssp3 -cont_stages 4 -cont_cfl 1.0"),
+                ("ssp3 C=0.5", "-cont_scheme ssp3 -cont_stages 4 -cont_cfl 0.5"),
+                ("ssp3(9) C=4.8 (default)", "-cont_scheme ssp3 -cont_stages 9 -cont_cfl 4.8"),
+                ("ref ssp3 C=0.1 f=0.01", "-cont_scheme ssp3 -cont_stages 4 -cont_cfl 0.1 -cont_cooling_fraction 0.01")],
                "ref ssp3 C=0.1 f=0.01"),
     "dilute": ([("default", ""),
                 ("floor 1e-5", "-cont_density_floor 1e-5"),
@@ -103,16 +104,18 @@ PSI_STUDIES = {
                     ("ssp2 C=0.8 f=0.1", "-cont_scheme ssp2 -cont_cfl 0.8 -cont_cooling_fraction 0.1"),
                     ("ssp2 C=0.4", "-cont_scheme ssp2 -cont_cfl 0.4"),
                     ("ssp2 C=0.4 f=0.1", "-cont_scheme ssp2 -cont_cfl 0.4 -cont_cooling_fraction 0.1"),
-                    ("ssp3 C=1.6", "-cont_scheme ssp3 -cont_cfl 1.6"),
-                    ("ssp3 C=1.0", "-cont_scheme ssp3 -cont_cfl 1.0"),
-                    ("ssp3 C=1.6 f=0.1", "-cont_scheme ssp3 -cont_cfl 1.6 -cont_cooling_fraction 0.1"),
-                    ("ssp3 C=1.0 f=0.1", "-cont_scheme ssp3 -cont_cfl 1.0 -cont_cooling_fraction 0.1"),
-                    ("ssp3 C=0.2 f=0.02", "-cont_scheme ssp3 -cont_cfl 0.2 -cont_cooling_fraction 0.02"),
-                    ("ref ssp3 C=0.1 f=0.01", "-cont_scheme ssp3 -cont_cfl 0.1 -cont_cooling_fraction 0.01")],
+                    ("ssp3 C=1.6", "-cont_scheme ssp3 -cont_stages 4 -cont_cfl 1.6"),
+                    ("ssp3 C=1.0", "-cont_scheme ssp3 -cont_stages 4 -cont_cfl 1.0"),
+                    ("ssp3 C=1.6 f=0.1", "-cont_scheme ssp3 -cont_stages 4 -cont_cfl 1.6 -cont_cooling_fraction 0.1"),
+                    ("ssp3 C=1.0 f=0.1", "-cont_scheme ssp3 -cont_stages 4 -cont_cfl 1.0 -cont_cooling_fraction 0.1"),
+                    ("ssp3 C=0.2 f=0.02", "-cont_scheme ssp3 -cont_stages 4 -cont_cfl 0.2 -cont_cooling_fraction 0.02"),
+                    ("ssp3(9) C=4.8 (default)", "-cont_scheme ssp3 -cont_stages 9 -cont_cfl 4.8"),
+                    ("ssp3(9) C=4.8 f=0.1", "-cont_scheme ssp3 -cont_stages 9 -cont_cfl 4.8 -cont_cooling_fraction 0.1"),
+                    ("ref ssp3 C=0.1 f=0.01", "-cont_scheme ssp3 -cont_stages 4 -cont_cfl 0.1 -cont_cooling_fraction 0.01")],
                    "ref ssp3 C=0.1 f=0.01", "scenes/paper-42-onset.yaml",
                    "-ly 6 -cont_height 40 -cont_dz 0.5 -cont_nu_transport 0.60 -seed 1", 1.9, (26, 0)),
 }
-STAGES = {"euler": 1, "ssp2": 2, "ssp3": 4}
+STAGES = {"euler": 1, "ssp2": 2, "ssp3": 9}  # without -cont_stages (ssp3 had 4 before 2026-12-23)
 
 
 def run(exe, scene, out, opts, cycles, phases, gamma, extra, keep, reader=None):
@@ -185,7 +188,9 @@ def psi_study(a):
         if r is None:
             print(f"| {label} | `{opts}` | failed | | | | | | | | | |")
             continue
-        scheme = shlex.split(opts)[shlex.split(opts).index("-cont_scheme") + 1] if "-cont_scheme" in opts else "ssp2"
+        words = shlex.split(opts)
+        scheme = words[words.index("-cont_scheme") + 1] if "-cont_scheme" in words else "ssp2"
+        stages = int(words[words.index("-cont_stages") + 1]) if "-cont_stages" in words else STAGES[scheme]
         last = r["cycle"][-10:]
         rate = np.polyfit(last, np.log(np.maximum(r["psi2"][-10:], 1e-300)), 1)[0]
         if r0 is not None and label != ref:
@@ -200,7 +205,7 @@ def psi_study(a):
         else:
             ep = el = em = ez = e5 = "(ref)"
         print(f"| {label} | `{opts}` | {ep} | {el} | {rate:+.4f} | {e5} | {ez} | {em} | {r['wall']:.3g} | "
-              f"{r['steps']:.0f} | {r['steps'] * STAGES[scheme]:.0f} | {r['negative']:.1e} |")
+              f"{r['steps']:.0f} | {r['steps'] * stages:.0f} | {r['negative']:.1e} |")
     if r0 is not None:
         print("\nreference <psi^2> per cycle:", " ".join(f"{int(c)}:{p:.3e}" for c, p in zip(r0["cycle"], r0["psi2"])))
 

@@ -47,10 +47,12 @@ int main(int argc, char** argv) {
     for (const auto& p : core::model_prefixes())
       if (p != "cont_") foreign.push_back(p);
     core::reject_unknown_options(foreign);  // before anything is written
-    core::info(comm, "shaker-continuum %s: %d x %d x %d cells (dx %g, dz %g), %s, %s flux, %d rank(s)",
+    core::info(comm,
+               "shaker-continuum %s: %d x %d x %d cells (dx %g, dz %g), %s (%d stages, C = %g), %s flux, %d rank(s)",
                core::code_version(), sim.settings().nx, sim.settings().ny, sim.settings().nz, sim.settings().dx,
                sim.settings().solver.model.spacing[2], continuum::scheme_name(sim.settings().solver.scheme),
-               cfg.text("cont_flux").c_str(), core::comm_size(comm));
+               continuum::stages_of(sim.settings().solver.scheme, sim.settings().solver.stages),
+               sim.settings().solver.cfl, cfg.text("cont_flux").c_str(), core::comm_size(comm));
     const auto s = sim.run();
     core::info(comm, "continuum: %lld cycles, %lld steps in %s", s.cycles, s.steps,
                core::format_duration(s.wall_seconds).c_str());

@@ -63,9 +63,18 @@ const core::ParamTable& options_table() {
         .boolean("hydrostatic_reconstruction", false,
                  "well-balanced z faces of the MUSCL fluxes: pressure reconstructed as the discrete hydrostatic "
                  "profile plus limited deviations, density from it (a layer at rest stays at rest)")
-        .choice("scheme", "ssp2", {"euler", "ssp2", "ssp3"},
-                "explicit time scheme: forward Euler (the paper's first order), SSP RK2 (Heun), SSP RK(4,3)")
-        .real("cfl", 0.8, "1", "factor C of the advective, viscous and conductive step limits", Range::left_open(0, 10))
+        .choice("scheme", "ssp3", {"euler", "ssp2", "ssp3"},
+                "explicit time scheme: forward Euler (the paper's first order), SSP RK(s,2) (s = 2: Heun), "
+                "SSP RK(n^2,3) (9 stages unless -cont_stages says otherwise)")
+        .integer("stages", 0, "1",
+                 "stages of the SSP scheme (0: the scheme's own, ssp2 2 = Heun, ssp3 9): ssp2 takes s >= 2 "
+                 "(SSP coefficient s - 1, so C up to 0.8 (s - 1)), ssp3 a square n^2 >= 4 (coefficient n^2 - n)",
+                 Range::closed(0, 100))
+        .real("cfl", 0, "1",
+              "factor C of the advective, viscous and conductive step limits; 0: 0.8 times the scheme's SSP "
+              "coefficient (euler, ssp2 with 2 stages: 0.8; ssp3 with 9 stages: 4.8, with 4: 1.6; see "
+              "-cont_stages)",
+              Range::closed(0, 100))
         .real("cooling_fraction", 0.2, "1", "largest fraction of T the cooling may remove in one step",
               Range::left_open(0, 10))
         .real("dt_max", 0.05, "sqrt(sigma/g)", "largest time step", Range::left_open(0, 1e3))
@@ -139,6 +148,18 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
     throw core::Error("option -cont_nu_max = " + c.text("cont_nu_max") +
                       " must be below -cont_nu_c = " + c.text("cont_nu_c"));
   if (c.real("cont_nu_f") >= c.real("cont_nu_c")) throw core::Error("option -cont_nu_f must be below -cont_nu_c");
+  const long long stages = c.integer("cont_stages");
+  const std::string& scheme = c.text("cont_scheme");
+  if (stages != 0) {
+    const long long root = std::llround(std::sqrt(double(stages)));
+    if (scheme == "euler")
+      throw core::Error("option -cont_stages = " + c.text("cont_stages") + ": forward Euler has one stage (use 0)");
+    if (scheme == "ssp2" && stages < 2)
+      throw core::Error("option -cont_stages = " + c.text("cont_stages") + ": ssp2 needs at least 2 stages");
+    if (scheme == "ssp3" && (stages < 4 || root * root != stages))
+      throw core::Error("option -cont_stages = " + c.text("cont_stages") +
+                        ": ssp3 needs a square number of stages, 4, 9, 16, ...");
+  }
   if (c.boolean("cont_hydrostatic_reconstruction") && c.text("cont_flux") != "muscl" &&
       c.text("cont_flux") != "muscl_z")
     throw core::Error("option -cont_hydrostatic_reconstruction needs -cont_flux muscl_z or muscl (got " +
@@ -190,7 +211,9 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   s.gravity = core::gravity;
   s.drive_gamma = scene.gamma;
   s.drive_omega = scene.omega;
+  s.stages = stages_of(s.scheme, static_cast<int>(c.integer("cont_stages")));
   s.cfl = c.real("cont_cfl");
+  if (s.cfl == 0) s.cfl = 0.8 * ssp_coefficient(s.scheme, s.stages);
   s.cooling_fraction = c.real("cont_cooling_fraction");
   s.dt_max = c.real("cont_dt_max");
   s.dt_floor = c.real("cont_dt_floor");

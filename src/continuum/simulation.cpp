@@ -323,6 +323,8 @@ RunSummary Simulation::run() {
     series->summary("mean_mean", summary.zcm_mean);
     series->summary("samples", double(summary.samples_averaged));
     series->summary("steps", double(summary.steps));
+    series->summary("stages", double(stages_of(m_run.solver.scheme, m_run.solver.stages)));  // as run
+    series->summary("cfl", m_run.solver.cfl);  // the resolved C (-cont_cfl 0: 0.8 x the SSP coefficient)
     const FloorReport fr = solver.floors_total();
     series->summary("floor_mass", fr.mass_added / mass0);
     series->summary("floor_mass_removed", floor_removed / mass0);

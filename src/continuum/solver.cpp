@@ -8,6 +8,31 @@
 
 namespace continuum {
 
+int stages_of(Scheme s, int requested) {
+  switch (s) {
+    case Scheme::euler:
+      return 1;
+    case Scheme::ssp2:
+      return requested ? requested : 2;
+    case Scheme::ssp3:
+      return requested ? requested : 9;
+  }
+  return 1;
+}
+
+double ssp_coefficient(Scheme s, int stages) {
+  const int st = stages_of(s, stages);
+  switch (s) {
+    case Scheme::euler:
+      return 1;
+    case Scheme::ssp2:
+      return st - 1;
+    case Scheme::ssp3:
+      return st - std::sqrt(double(st));
+  }
+  return 1;
+}
+
 const char* scheme_name(Scheme s) {
   switch (s) {
     case Scheme::euler:
@@ -96,12 +121,10 @@ PetscErrorCode Solver::setup() {
     case Scheme::ssp2:
       PetscCall(TSSetType(m_ts, TSSSP));
       PetscCall(TSSSPSetType(m_ts, TSSSPRKS2));
-      PetscCall(TSSSPSetNumStages(m_ts, 2));  // Heun, SSP coefficient 1
       break;
     case Scheme::ssp3:
       PetscCall(TSSetType(m_ts, TSSSP));
       PetscCall(TSSSPSetType(m_ts, TSSSPRKS3));
-      PetscCall(TSSSPSetNumStages(m_ts, 4));  // SSP(4,3), SSP coefficient 2
       break;
   }
   PetscCall(TSSetSolution(m_ts, m_u));
@@ -113,6 +136,10 @@ PetscErrorCode Solver::setup() {
   PetscCall(TSGetAdapt(m_ts, &adapt));
   PetscCall(TSAdaptSetType(adapt, TSADAPTNONE));  // the step is ours (TimeStepPolicy)
   PetscCall(TSSetFromOptions(m_ts));
+  // The stages after TSSetFromOptions: -cont_stages (recorded with the configuration) decides, not
+  // PETSc's own -ts_ssp_nstages. ssp2 with s stages is Ketcheson's SSP(s,2) (coefficient s - 1; s = 2 is
+  // Heun), ssp3 with n^2 stages SSP(n^2,3) (coefficient n^2 - n).
+  if (s.scheme != Scheme::euler) PetscCall(TSSSPSetNumStages(m_ts, stages_of(s.scheme, s.stages)));
   PetscCall(TSSetUp(m_ts));
   PetscFunctionReturn(0);
 }

@@ -25,6 +25,13 @@ namespace continuum {
 
 enum class Scheme { euler, ssp2, ssp3 };
 const char* scheme_name(Scheme s);
+// Runge-Kutta stages of a scheme: euler 1; ssp2 s >= 2 (SSP(s,2), coefficient s - 1; default 2 = Heun);
+// ssp3 n^2 >= 4 (SSP(n^2,3), coefficient n^2 - n; default 9: docs/continuum.md "Many-stage SSP schemes").
+// `requested` 0 selects the default.
+int stages_of(Scheme s, int requested);
+// SSP coefficient of the scheme with that many stages (a step of C times the forward-Euler limit is
+// stable and positivity preserving up to C = this): euler 1, SSP(s,2) s - 1, SSP(n^2,3) n^2 - n.
+double ssp_coefficient(Scheme s, int stages);
 
 struct SolverSettings {
   ModelParams model;
@@ -33,6 +40,7 @@ struct SolverSettings {
   double drive_gamma = 0.0;             // Gamma
   double drive_omega = 0.0;             // omega
   Scheme scheme = Scheme::ssp2;
+  int stages = 0;                  // SSP stages, 0: the scheme's own (ssp2 2, ssp3 9); see stages_of()
   double cfl = 0.4;                // C of the advective/viscous/conductive limits
   double cooling_fraction = 0.05;  // f_cool
   double dt_max = 1.0;             // absolute cap on the step

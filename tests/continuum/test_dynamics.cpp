@@ -127,14 +127,20 @@ TEST(HomogeneousCooling, HaffLawAndTemporalOrder) {
   const double t0 = 2 / zeta0;
   const struct {
     Scheme scheme;
+    int stages;  // 0: the scheme's own
     double order;
-  } schemes[] = {{Scheme::euler, 1}, {Scheme::ssp2, 2}, {Scheme::ssp3, 3}};
+  } schemes[] = {{Scheme::euler, 0, 1},
+                 {Scheme::ssp2, 0, 2},
+                 {Scheme::ssp3, 0, 3},  // Heun, SSP(9,3)
+                 {Scheme::ssp2, 5, 2},
+                 {Scheme::ssp3, 4, 3}};  // SSP(5,2), SSP(4,3)
   for (const auto& sc : schemes) {
     double err[2];
     for (int r = 0; r < 2; ++r) {
       const int steps = 40 << r;
       const double dt = t0 / steps;
       auto s = fixed_dt(box_settings({3, 3, 3}, {1, 1, 1}, false), dt, sc.scheme);
+      s.stages = sc.stages;
       continuum::Solver solver(PETSC_COMM_SELF, s);
       set_field(solver, [&](double, double, double) { return Prim{n, 0, 0, 0, T0}; });
       run_fixed(solver, steps);
@@ -146,8 +152,11 @@ TEST(HomogeneousCooling, HaffLawAndTemporalOrder) {
       EXPECT_NEAR(T / (T0 / 4), 1.0, 0.03) << continuum::scheme_name(sc.scheme);
     }
     const double p = std::log2(err[0] / err[1]);
-    std::printf("  Haff %-5s error %.3e -> %.3e, order %.3f\n", continuum::scheme_name(sc.scheme), err[0], err[1], p);
-    EXPECT_NEAR(p, sc.order, 0.1) << continuum::scheme_name(sc.scheme);  // validation.md B2: k +- 0.05 asymptotically
+    const int st = continuum::stages_of(sc.scheme, sc.stages);
+    std::printf("  Haff %-5s (%d stages) error %.3e -> %.3e, order %.3f\n", continuum::scheme_name(sc.scheme), st,
+                err[0], err[1], p);
+    EXPECT_NEAR(p, sc.order, 0.1) << continuum::scheme_name(sc.scheme) << " " << st;  // validation.md B2: k +- 0.05
+                                                                                      // asymptotically
   }
 }
 

@@ -216,8 +216,57 @@ TEST(Run, BadOptionsAreRejectedBeforeAnythingIsWritten) {
     EXPECT_FALSE(std::filesystem::exists(dir + "/out")) << name;
   };
   expect_error({{"-cont_dz", "-1"}}, "-cont_dz");
-  expect_error({{"-cont_dz", "0.7"}}, "-cont_dz");            // does not divide the height
-  expect_error({{"-cont_flux", "upwind"}}, "-cont_flux");     // not a choice
-  expect_error({{"-cont_dx", "5"}}, "-cont_dx");              // does not divide lx = 8
-  expect_error({{"-cont_nu_max", "0.645"}}, "-cont_nu_max");  // above nu_c = 0.64
+  expect_error({{"-cont_dz", "0.7"}}, "-cont_dz");                                   // does not divide the height
+  expect_error({{"-cont_flux", "upwind"}}, "-cont_flux");                            // not a choice
+  expect_error({{"-cont_dx", "5"}}, "-cont_dx");                                     // does not divide lx = 8
+  expect_error({{"-cont_nu_max", "0.645"}}, "-cont_nu_max");                         // above nu_c = 0.64
+  expect_error({{"-cont_scheme", "ssp3"}, {"-cont_stages", "8"}}, "-cont_stages");   // not a square
+  expect_error({{"-cont_scheme", "euler"}, {"-cont_stages", "2"}}, "-cont_stages");  // one stage only
+  expect_error({{"-cont_scheme", "ssp2"}, {"-cont_stages", "1"}}, "-cont_stages");
+}
+
+TEST(Run, ManyStageSchemesTakeTheirLongerStepsAndAgree) {
+  // -cont_stages: SSP(9,3) (SSP coefficient 6) at C = 4.8 and SSP(5,2) (coefficient 4) at C = 3.2 take
+  // ~1/3 and ~1/4 of the steps of SSP(4,3) at C = 1.6 and SSP2 (Heun) at C = 0.8 on the driven
+  // column at dz = 0.25, where the viscous limit sets ~90 % of the steps (the advective, viscous and
+  // conductive limits scale with C; the cooling limit and the events do not), stay stable, and give the
+  // same layer. Bounds on the mean z_cm per cycle against SSP(9,3), the most accurate of the four: in the
+  // column work-precision study (docs/continuum.md, the same column under an 80 sigma ceiling, 20 cycles,
+  // max over 32 phases) SSP(9,3) C = 4.8 is 7.7e-6 sigma off the converged z_cm, SSP(4,3) C = 1.6 3.8e-6,
+  // SSP2 C = 0.8 7.9e-5 and SSP(4,2) C = 2.4 2.3e-4 (the error of SSP(s,2) at C = 0.8 (s - 1) grows with
+  // s). Measured here: 5.6e-7, 3.8e-5 and 1.4e-4 sigma. Bounds 1e-5 for SSP(4,3), 1e-4 for SSP2 and 3e-4
+  // for SSP(5,2): a scheme that went unstable or lost an order would be off by 1e-2 sigma or more.
+  const std::string dir = testsupport::scratch_dir("continuum_stages");
+  auto go = [&](const char* sub, const char* scheme, const char* stages, const char* cfl) {
+    Opts a = base(dir + "/" + sub);
+    a.push_back({"-cont_lateral", "uniform"});
+    a.push_back({"-cont_dz", "0.25"});
+    a.push_back({"-cont_height", "40"});
+    a.push_back({"-transient_cycles", "3"});
+    a.push_back({"-average_cycles", "0"});
+    a.push_back({"-cont_profiles", "false"});
+    a.push_back({"-cont_checkpoint_every", "0"});
+    a.push_back({"-cont_scheme", scheme});
+    a.push_back({"-cont_stages", stages});
+    a.push_back({"-cont_cfl", cfl});
+    const auto s = run(PETSC_COMM_WORLD, a);
+    const auto m = read_column(PETSC_COMM_WORLD, dir + "/" + sub + "/results.h5", "mean");
+    std::printf("  %s (%s stages) C = %s: %lld steps, mean z_cm %.8f %.8f %.8f\n", scheme, stages, cfl, s.steps, m[0],
+                m[1], m[2]);
+    return std::make_pair(m, s.steps);
+  };
+  const auto [m3, n3] = go("ssp3", "ssp3", "4", "1.6");
+  const auto [m9, n9] = go("ssp93", "ssp3", "0", "0");  // the default: SSP(9,3), C = 0.8 x 6
+  const auto [m2, n2] = go("ssp2", "ssp2", "0", "0");   // Heun, C = 0.8
+  const auto [m5, n5] = go("ssp52", "ssp2", "5", "3.2");
+  EXPECT_LT(double(n9), 0.5 * double(n3));
+  EXPECT_LT(double(n5), 0.5 * double(n2));
+  ASSERT_EQ(m3.size(), m9.size());
+  ASSERT_EQ(m2.size(), m5.size());
+  ASSERT_EQ(m2.size(), m3.size());
+  for (std::size_t i = 0; i < m3.size(); ++i) {
+    EXPECT_NEAR(m3[i], m9[i], 1e-5) << "cycle " << i;
+    EXPECT_NEAR(m2[i], m9[i], 1e-4) << "cycle " << i;
+    EXPECT_NEAR(m5[i], m9[i], 3e-4) << "cycle " << i;
+  }
 }
