@@ -50,6 +50,15 @@ int main(int argc, char** argv) {
     PetscOptionsGetString(nullptr, nullptr, "-variants", variants_s, sizeof variants_s, nullptr);
     PetscInt reps = 3;
     PetscOptionsGetInt(nullptr, nullptr, "-reps", &reps, nullptr);
+    // The time scheme (-scheme ssp2|ssp3, -stages s; default: shaker-continuum's, SSP(9,3)) at C = 0.8
+    // times its SSP coefficient, as shaker-continuum's -cont_cfl 0.
+    char scheme_s[32] = "ssp3";
+    PetscOptionsGetString(nullptr, nullptr, "-scheme", scheme_s, sizeof scheme_s, nullptr);
+    PetscInt stages = 0;
+    PetscOptionsGetInt(nullptr, nullptr, "-stages", &stages, nullptr);
+    const std::string scheme_name(scheme_s);
+    if (scheme_name != "ssp2" && scheme_name != "ssp3") throw core::Error("-scheme: ssp2 or ssp3, not " + scheme_name);
+    const auto scheme = scheme_name == "ssp2" ? continuum::Scheme::ssp2 : continuum::Scheme::ssp3;
     std::vector<continuum::RhsVariant> variants;
     {
       std::stringstream vs(variants_s);
@@ -78,7 +87,9 @@ int main(int argc, char** argv) {
       st.model.diffusivity_max = 3;  // the shaker-continuum defaults
       st.model.temperature_max = 50;
       st.model.flux = continuum::FluxScheme::muscl_z;
-      st.cfl = 0.8;
+      st.scheme = scheme;
+      st.stages = int(stages);
+      st.cfl = 0.8 * continuum::ssp_coefficient(scheme, int(stages));
       st.cooling_fraction = 0.2;
       st.dt_max = 0.05;
       st.drive_gamma = gamma;
@@ -122,9 +133,11 @@ int main(int argc, char** argv) {
         const double med = ps[ps.size() / 2];
         if (v == 0) base = med;
         core::info(comm,
-                   "cycle %dx%d (%d x %d x %d cells, dz %g, %d rank(s)), RHS kernel %s: %lld steps x %d = %.3g s/step "
-                   "(median); %s %.1f s per cycle (%.0f steps/cycle); %.2fx the first kernel's time",
-                   L, L, st.cells[0], st.cells[1], st.cells[2], double(dz), core::comm_size(comm),
+                   "cycle %dx%d (%d x %d x %d cells, dz %g, %s with %d stages at C = %g, %d rank(s)), RHS kernel %s: "
+                   "%lld steps x %d = %.3g s/step (median); %s %.1f s per cycle (%.0f steps/cycle); %.2fx the first "
+                   "kernel's time",
+                   L, L, st.cells[0], st.cells[1], st.cells[2], double(dz), continuum::scheme_name(st.scheme),
+                   continuum::stages_of(st.scheme, st.stages), st.cfl, core::comm_size(comm),
                    continuum::rhs_variant_name(variants[v]), nsteps[v], nrep, med, L <= full ? "measured" : "scaled",
                    med * steps_per_cycle, steps_per_cycle, med / base);
       }
