@@ -37,6 +37,16 @@ Opts base(const std::string& out) {
           {"-cont_checkpoint_every", "3"}};
 }
 
+// The small scene for `cycles` transient cycles only, without profiles or checkpoints (series only).
+Opts series_only(const std::string& out, const char* cycles) {
+  Opts a = base(out);
+  a.insert(a.end(), {{"-transient_cycles", cycles},
+                     {"-average_cycles", "0"},
+                     {"-cont_profiles", "false"},
+                     {"-cont_checkpoint_every", "0"}});
+  return a;
+}
+
 core::Config config_from(const Opts& opts) {
   for (const auto& [k, v] : opts) PetscOptionsSetValue(nullptr, k.c_str(), v.c_str());
   struct Clear {  // also when read_config throws
@@ -186,12 +196,8 @@ TEST(Run, TheDensityFloorDoesNotBiasTheLayerHeight) {
   // 5x the default's measured bias and 32x below the former default's, which fails this test.
   const std::string dir = testsupport::scratch_dir("continuum_floor_bias");
   auto mean = [&](const char* sub, const char* floor) {
-    Opts a = base(dir + "/" + sub);
+    Opts a = series_only(dir + "/" + sub, "4");
     a.push_back({"-cont_height", "80"});
-    a.push_back({"-transient_cycles", "4"});
-    a.push_back({"-average_cycles", "0"});
-    a.push_back({"-cont_profiles", "false"});
-    a.push_back({"-cont_checkpoint_every", "0"});
     if (floor) a.push_back({"-cont_density_floor", floor});
     run(PETSC_COMM_WORLD, a);
     return read_column(PETSC_COMM_WORLD, dir + "/" + sub + "/results.h5", "mean");
@@ -238,14 +244,10 @@ TEST(Run, ManyStageSchemesTakeTheirLongerStepsAndAgree) {
   // for SSP(5,2): a scheme that went unstable or lost an order would be off by 1e-2 sigma or more.
   const std::string dir = testsupport::scratch_dir("continuum_stages");
   auto go = [&](const char* sub, const char* scheme, const char* stages, const char* cfl) {
-    Opts a = base(dir + "/" + sub);
+    Opts a = series_only(dir + "/" + sub, "3");
     a.push_back({"-cont_lateral", "uniform"});
     a.push_back({"-cont_dz", "0.25"});
     a.push_back({"-cont_height", "40"});
-    a.push_back({"-transient_cycles", "3"});
-    a.push_back({"-average_cycles", "0"});
-    a.push_back({"-cont_profiles", "false"});
-    a.push_back({"-cont_checkpoint_every", "0"});
     a.push_back({"-cont_scheme", scheme});
     a.push_back({"-cont_stages", stages});
     a.push_back({"-cont_cfl", cfl});
