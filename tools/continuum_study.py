@@ -189,8 +189,9 @@ def psi_study(a):
             print(f"| {label} | `{opts}` | failed | | | | | | | | | |")
             continue
         words = shlex.split(opts)
-        scheme = words[words.index("-cont_scheme") + 1] if "-cont_scheme" in words else "ssp2"
-        stages = int(words[words.index("-cont_stages") + 1]) if "-cont_stages" in words else STAGES[scheme]
+        scheme = words[words.index("-cont_scheme") + 1] if "-cont_scheme" in words else "ssp3"  # the default
+        stages = int(words[words.index("-cont_stages") + 1]) if "-cont_stages" in words else 0
+        stages = stages or STAGES[scheme]  # -cont_stages 0: the scheme's own
         last = r["cycle"][-10:]
         rate = np.polyfit(last, np.log(np.maximum(r["psi2"][-10:], 1e-300)), 1)[0]
         if r0 is not None and label != ref:

@@ -130,10 +130,10 @@ TEST(HomogeneousCooling, HaffLawAndTemporalOrder) {
     int stages;  // 0: the scheme's own
     double order;
   } schemes[] = {{Scheme::euler, 0, 1},
-                 {Scheme::ssp2, 0, 2},
-                 {Scheme::ssp3, 0, 3},  // Heun, SSP(9,3)
-                 {Scheme::ssp2, 5, 2},
-                 {Scheme::ssp3, 4, 3}};  // SSP(5,2), SSP(4,3)
+                 {Scheme::ssp2, 0, 2},   // Heun
+                 {Scheme::ssp3, 0, 3},   // SSP(9,3)
+                 {Scheme::ssp2, 5, 2},   // SSP(5,2)
+                 {Scheme::ssp3, 4, 3}};  // SSP(4,3)
   for (const auto& sc : schemes) {
     double err[2];
     for (int r = 0; r < 2; ++r) {
