@@ -88,6 +88,10 @@ const core::ParamTable& options_table() {
         .real("dt_max", 0.05, "sqrt(sigma/g)", "largest time step", Range::left_open(0, 1e3))
         .real("dt_floor", 1e-7, "sqrt(sigma/g)", "a physical step below this is a collapse: the run stops",
               Range::nonnegative(1))
+        .integer("step_retries", 8, "1",
+                 "a step that leaves a cell with a non-finite value or a solid fraction above 1 is redone at half "
+                 "the step, up to this many times (then the run stops); 0: never",
+                 Range::closed(0, 60))
         .real("initial_temperature", 0.1, "m g sigma", "temperature of the initial slab", Range::left_open(0, 100))
         .real("initial_noise", 0.01, "1", "relative amplitude of the initial column-density perturbation",
               Range::closed(0, 0.5))
@@ -231,6 +235,7 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   s.cooling_fraction = c.real("cont_cooling_fraction");
   s.dt_max = c.real("cont_dt_max");
   s.dt_floor = c.real("cont_dt_floor");
+  s.step_retries = static_cast<int>(c.integer("cont_step_retries"));
 
   r.initial_temperature = c.real("cont_initial_temperature");
   r.initial_noise = c.real("cont_initial_noise");

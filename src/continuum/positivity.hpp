@@ -5,12 +5,14 @@
 // so the driver can report it (docs/continuum.md: its effect on the observables).
 #include "continuum/kernels/grid_box.hpp"
 #include "continuum/kernels/model.hpp"
+#include "core/exact_sum.hpp"
 
 namespace continuum {
 
 struct FloorReport {
-  double mass_added = 0;    // sum over cells of the added n (times the cell volume: the caller's job)
-  double energy_added = 0;  // sum of the added E
+  // Sums over cells of the added n and E (times the cell volume: the caller's job), exact in fixed point:
+  // the same totals on any rank count.
+  core::ExactSum mass_added, energy_added;
   long long density_cells = 0, temperature_cells = 0;  // clipped cells (temperature: floor or ceiling)
   long long negative_cells = 0;  // of which with n < 0 or T < 0: a positivity failure of the scheme itself
   // T < 0 in the near-vacuum (n < vacuum_factor n_floor), counted apart from negative_cells: there the
@@ -18,6 +20,12 @@ struct FloorReport {
   // 1.5 n T_floor, and a total-energy update's truncation error in E - |m|^2/(2n) exceeds the internal
   // part (docs/continuum.md "Hard cases": measured deficits below 4 x 1.5 n T_floor).
   long long vacuum_negative_cells = 0;
+};
+
+// A FloorReport summed over ranks (Solver::floors_total), the added mass and energy times the cell volume.
+struct FloorTotals {
+  double mass_added = 0, energy_added = 0;
+  long long density_cells = 0, temperature_cells = 0, negative_cells = 0, vacuum_negative_cells = 0;
 };
 
 inline constexpr double vacuum_factor = 10.0;
@@ -28,5 +36,15 @@ inline double vacuum_density(const ModelParams& m) {
 
 // u_owned: the owned block, ndof per cell. Modified in place.
 FloorReport enforce_floors(const Box& box, const ModelParams& model, double* u_owned);
+
+// What a step may leave behind (before the floors): every value finite and the solid fraction at most 1
+// (n <= 6/pi, more grains than space). A step whose result has a cell outside is rejected and redone at
+// half the step (Solver::step, -cont_step_retries; docs/continuum.md "Rejected steps"): the one collapse
+// seen (a stripe's cold free surface, n ~ 1e36 within one step) was an instability of that step's size.
+// Negative n or T is not a rejection: the floors repair them, and at a cold, fast-moving dense base they
+// occur at any step size (T at the floor, its internal energy 1e-5 of the kinetic).
+inline constexpr double admissible_density = 6.0 / 3.14159265358979323846;
+// Cells of the first `cells` (ndof values each) that are not admissible.
+std::size_t inadmissible_cells(std::size_t cells, const double* u);
 
 }  // namespace continuum

@@ -97,14 +97,25 @@ RunSummary Simulation::run() {
     if (f.has_attr("/checkpoint", "floor_mass_removed"))
       floor_removed = f.attr_double("/checkpoint", "floor_mass_removed");
     FloorReport fr;  // the global totals, kept by rank 0 (the others restart from zero)
-    fr.mass_added = f.attr_double("/checkpoint", "floor_mass");
-    fr.energy_added = f.attr_double("/checkpoint", "floor_energy");
+    for (auto [sum, name] : {std::pair{&fr.mass_added, "floor_mass"}, std::pair{&fr.energy_added, "floor_energy"}}) {
+      const std::string fixed = std::string(name) + "_fixed_hi";
+      if (f.has_attr("/checkpoint", fixed)) {  // the exact sums, written since 2026-12-24
+        const auto hi = f.attr_int("/checkpoint", fixed);
+        const auto lo = f.attr_int("/checkpoint", std::string(name) + "_fixed_lo");
+        const __int128 raw = (static_cast<__int128>(hi) << 64) | static_cast<__int128>(static_cast<std::uint64_t>(lo));
+        sum->add_raw(raw, f.attr_double("/checkpoint", std::string(name) + "_fixed_magnitude"));
+      } else {  // an older checkpoint: its double total (in units of the cell volume)
+        sum->add(f.attr_double("/checkpoint", name) / st.cell_volume());
+      }
+    }
     fr.density_cells = f.attr_int("/checkpoint", "floor_density_cells");
     fr.temperature_cells = f.attr_int("/checkpoint", "floor_temperature_cells");
     fr.negative_cells = f.attr_int("/checkpoint", "negative_cells");
     if (f.has_attr("/checkpoint", "vacuum_negative_cells"))  // written since 2026-12-13
       fr.vacuum_negative_cells = f.attr_int("/checkpoint", "vacuum_negative_cells");
     solver.set_floors_local(rank == 0 ? fr : FloorReport{});
+    if (f.has_attr("/checkpoint", "rejected_steps"))  // written since 2026-12-24
+      solver.set_rejected_steps(f.attr_int("/checkpoint", "rejected_steps"));
     const auto av = f.read_all<double>("/averages");
     std::copy(av.begin(), av.end(), avg.data());
     const auto counts = f.read_all<std::uint64_t>("/policy_counts");
@@ -148,7 +159,8 @@ RunSummary Simulation::run() {
 
   auto write_checkpoint = [&](long long counter) {
     solver.to_natural(nat);
-    const FloorReport fr = solver.floors_total();
+    const FloorTotals fr = solver.floors_total();
+    const auto floor_sums = solver.floor_sums_total();
     std::vector<std::uint64_t> counts(solver.policy().counts().begin(), solver.policy().counts().end());
     const std::uint64_t samples = series->samples();
     ckpt.write(counter, m_cfg, [&](io::H5File& f) {
@@ -164,10 +176,18 @@ RunSummary Simulation::run() {
       f.set_attr("/checkpoint", "floor_mass_removed", floor_removed);
       f.set_attr("/checkpoint", "floor_mass", fr.mass_added);
       f.set_attr("/checkpoint", "floor_energy", fr.energy_added);
+      for (int i = 0; i < 2; ++i) {  // the exact sums (per unit cell volume), for an exact restart
+        const std::string name = i == 0 ? "floor_mass" : "floor_energy";
+        const __int128 raw = floor_sums[i].raw();
+        f.set_attr("/checkpoint", name + "_fixed_hi", static_cast<long long>(raw >> 64));
+        f.set_attr("/checkpoint", name + "_fixed_lo", static_cast<long long>(static_cast<std::uint64_t>(raw)));
+        f.set_attr("/checkpoint", name + "_fixed_magnitude", floor_sums[i].magnitude());
+      }
       f.set_attr("/checkpoint", "floor_density_cells", fr.density_cells);
       f.set_attr("/checkpoint", "floor_temperature_cells", fr.temperature_cells);
       f.set_attr("/checkpoint", "negative_cells", fr.negative_cells);
       f.set_attr("/checkpoint", "vacuum_negative_cells", fr.vacuum_negative_cells);
+      f.set_attr("/checkpoint", "rejected_steps", solver.rejected_steps());
       f.write_all<double>("/averages", std::span<const double>(avg.data(), Averages::size), {Averages::size});
       f.write_all<std::uint64_t>("/policy_counts", std::span<const std::uint64_t>(counts), {counts.size()});
       f.create_group("/profile_sums");
@@ -255,7 +275,7 @@ RunSummary Simulation::run() {
         }
         MPI_Bcast(a, 6, MPI_DOUBLE, 0, m_comm);
         const Totals tot = solver.totals();
-        const FloorReport fr = solver.floors_total();
+        const FloorTotals fr = solver.floors_total();
         const double label = double(cycle) + ev.phase;
         series->append({{"cycle", label},
                         {"time", t},
@@ -272,7 +292,8 @@ RunSummary Simulation::run() {
                         {"floor_mass", fr.mass_added / mass0},
                         {"floor_mass_removed", floor_removed / mass0},
                         {"negative_cells", double(fr.negative_cells)},
-                        {"vacuum_negative_cells", double(fr.vacuum_negative_cells)}});
+                        {"vacuum_negative_cells", double(fr.vacuum_negative_cells)},
+                        {"rejected_steps", double(solver.rejected_steps())}});
         if (m_run.zcm_every > 0 && static_cast<long long>(std::floor(label + 1e-9)) % m_run.zcm_every == 0) {
           const std::size_t rows = rank == 0 ? z.data.size() : 0;
           const std::string ds = series->write_field("zcm", std::uint64_t(std::floor(label + 1e-9)),
@@ -334,10 +355,11 @@ RunSummary Simulation::run() {
     series->summary("active_fraction",
                     run_steps > 0 ? double(solver.lid_plane_steps()) / (double(run_steps) * double(st.cells[2])) : 1.0);
     series->summary("lid_max", solver.lid_max() * st.model.spacing[2]);
-    const FloorReport fr = solver.floors_total();
+    const FloorTotals fr = solver.floors_total();
     series->summary("floor_mass", fr.mass_added / mass0);
     series->summary("floor_mass_removed", floor_removed / mass0);
     series->summary("floor_energy", fr.energy_added);
+    series->summary("rejected_steps", double(solver.rejected_steps()));
     char line[512];
     std::snprintf(line, sizeof line,
                   "continuum gamma %.4g f* %.4g %gx%g: <psi^2> = %.6g +- %.2g, P_max = %.4g +- %.2g, <z_cm> = %.5g "

@@ -8,6 +8,7 @@
 
 #include "continuum/boundary.hpp"
 #include "core/error.hpp"
+#include "core/exact_sum.hpp"
 
 namespace continuum {
 
@@ -377,30 +378,57 @@ StepChoice Solver::step(double t_event, Limit event) {
   m_lid_max = std::max(m_lid_max, m_lid);
   const Rates r = rates();
   m_last_rates = r;
-  const StepChoice c = m_policy.choose(r, t, t_event, event);
+  StepChoice c = m_policy.choose(r, t, t_event, event);
   TS ts = ts_for_step();  // the whole grid's, or that of the planes below the lid
   // The planes above the lid that the TS's vector holds see a zero RHS, but the scheme's combinations of
   // stages (a u + b u with a + b = 1) need not give u back to the bit: they are kept aside and put back,
   // so that the planes above the lid keep their state exactly whichever TS steps (the same bits on any
-  // rank count and with either ghost exchange).
+  // rank count and with either ghost exchange). With retries the planes below are kept too: a rejected
+  // step starts again from them.
   Vec sol = nullptr;
   core::check_petsc(TSGetSolution(ts, &sol), "TSGetSolution");
   PetscInt held = 0;
   core::check_petsc(VecGetLocalSize(sol, &held), "VecGetLocalSize");
-  const std::size_t frozen0 = ndof * active_box().owned_cells(), frozen1 = std::size_t(held);
+  const std::size_t active_cells = active_box().owned_cells();
+  const std::size_t frozen0 = ndof * active_cells, frozen1 = std::size_t(held);
+  const int retries = m_settings.step_retries;
+  const std::size_t kept0 = retries > 0 ? 0 : frozen0;  // m_kept holds [kept0, frozen1) of the TS's vector
   double* uf = nullptr;
-  if (frozen1 > frozen0) {
+  if (frozen1 > kept0) {
     core::check_petsc(VecGetArray(m_u, &uf), "VecGetArray");
-    m_frozen.assign(uf + frozen0, uf + frozen1);
+    m_kept.assign(uf + kept0, uf + frozen1);
     core::check_petsc(VecRestoreArray(m_u, &uf), "VecRestoreArray");
   }
-  core::check_petsc(TSSetTime(ts, t), "TSSetTime");
-  core::check_petsc(TSSetTimeStep(ts, c.dt), "TSSetTimeStep");
-  core::check_petsc(TSStep(ts), "TSStep");
-  if (frozen1 > frozen0) {
+  for (int attempt = 0;; ++attempt) {
+    core::check_petsc(TSSetTime(ts, t), "TSSetTime");
+    core::check_petsc(TSSetTimeStep(ts, c.dt), "TSSetTimeStep");
+    core::check_petsc(TSStep(ts), "TSStep");
+    long long bad = 0;
+    if (frozen1 > kept0 || retries > 0) {
+      core::check_petsc(VecGetArray(m_u, &uf), "VecGetArray");
+      std::copy(m_kept.begin() + std::ptrdiff_t(frozen0 - kept0), m_kept.end(), uf + frozen0);
+      if (retries > 0) bad = static_cast<long long>(inadmissible_cells(active_cells, uf));
+      core::check_petsc(VecRestoreArray(m_u, &uf), "VecRestoreArray");
+    }
+    if (retries == 0) break;
+    long long bad_all = 0;
+    MPI_Allreduce(&bad, &bad_all, 1, MPI_LONG_LONG, MPI_SUM, m_comm);
+    if (bad_all == 0) break;
+    if (attempt == retries || !(0.5 * c.dt >= m_settings.dt_floor)) {
+      char buf[320];
+      std::snprintf(buf, sizeof buf,
+                    "step rejected %d times at t = %.9g: a step of %.3g still leaves %lld cell(s) with a non-finite "
+                    "value or a solid fraction above 1 (-cont_step_retries = %d, -cont_dt_floor = %.3g)",
+                    attempt + 1, t, c.dt, bad_all, retries, m_settings.dt_floor);
+      throw core::Error(buf);
+    }
+    ++m_rejected;
     core::check_petsc(VecGetArray(m_u, &uf), "VecGetArray");
-    std::copy(m_frozen.begin(), m_frozen.end(), uf + frozen0);
+    std::copy(m_kept.begin(), m_kept.begin() + std::ptrdiff_t(frozen0), uf);
     core::check_petsc(VecRestoreArray(m_u, &uf), "VecRestoreArray");
+    if (c.limit != Limit::retry) m_policy.recount(c.limit, Limit::retry);
+    c.limit = Limit::retry;
+    c.dt *= 0.5;
   }
   PetscReal t_after = 0;
   core::check_petsc(TSGetTime(ts, &t_after), "TSGetTime");
@@ -417,25 +445,31 @@ StepChoice Solver::step(double t_event, Limit event) {
 }
 
 void Solver::add_floor_report(const FloorReport& fr) {
-  const double v = m_settings.cell_volume();
-  m_floors.mass_added += fr.mass_added * v;
-  m_floors.energy_added += fr.energy_added * v;
+  m_floors.mass_added += fr.mass_added;
+  m_floors.energy_added += fr.energy_added;
   m_floors.density_cells += fr.density_cells;
   m_floors.temperature_cells += fr.temperature_cells;
   m_floors.negative_cells += fr.negative_cells;
   m_floors.vacuum_negative_cells += fr.vacuum_negative_cells;
 }
 
-FloorReport Solver::floors_total() const {
-  double d[2] = {m_floors.mass_added, m_floors.energy_added}, gd[2];
+std::array<core::ExactSum, 2> Solver::floor_sums_total() const {
+  const core::ExactSum sums[2] = {m_floors.mass_added, m_floors.energy_added};
+  const std::vector<core::ExactSum> g = core::exact_allreduce_sums(m_comm, sums);
+  return {g[0], g[1]};
+}
+
+FloorTotals Solver::floors_total() const {
+  const core::ExactSum sums[2] = {m_floors.mass_added, m_floors.energy_added};
+  const std::vector<double> gd = core::exact_allreduce(m_comm, sums);
   long long c[4] = {m_floors.density_cells, m_floors.temperature_cells, m_floors.negative_cells,
                     m_floors.vacuum_negative_cells},
             gc[4];
-  MPI_Allreduce(d, gd, 2, MPI_DOUBLE, MPI_SUM, m_comm);
   MPI_Allreduce(c, gc, 4, MPI_LONG_LONG, MPI_SUM, m_comm);
-  FloorReport r;
-  r.mass_added = gd[0];
-  r.energy_added = gd[1];
+  const double v = m_settings.cell_volume();
+  FloorTotals r;
+  r.mass_added = gd[0] * v;
+  r.energy_added = gd[1] * v;
   r.density_cells = gc[0];
   r.temperature_cells = gc[1];
   r.negative_cells = gc[2];
@@ -444,13 +478,13 @@ FloorReport Solver::floors_total() const {
 }
 
 Totals Solver::totals() const {
-  double loc[ndof] = {0, 0, 0, 0, 0};
+  // Exact fixed-point sums: the totals (and the series' mass_drift) are the same bits on any rank count.
+  std::array<core::ExactSum, ndof> loc;
   with_owned([&](const double* u) {
     for (std::size_t c = 0; c < m_box.owned_cells(); ++c)
-      for (int d = 0; d < ndof; ++d) loc[d] += u[ndof * c + d];
+      for (int d = 0; d < ndof; ++d) loc[d].add(u[ndof * c + d]);
   });
-  double glob[ndof];
-  MPI_Allreduce(loc, glob, ndof, MPI_DOUBLE, MPI_SUM, m_comm);
+  const std::vector<double> glob = core::exact_allreduce(m_comm, loc);
   const double v = m_settings.cell_volume();
   Totals t;
   t.mass = glob[0] * v;

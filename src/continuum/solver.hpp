@@ -53,6 +53,10 @@ struct SolverSettings {
   // wall. 0: every plane is computed up to the ceiling.
   double active_density = 0;
   int active_margin = 16;  // planes (-cont_active_margin 4 sigma at dz = 0.25)
+  // A step that leaves a cell with a non-finite value or a solid fraction above 1 is redone at half the
+  // step, up to this many times (then the run stops); 0: never (the floors and the next step's rates see
+  // it). positivity.hpp inadmissible_cells().
+  int step_retries = 8;
   bool column() const { return cells[0] == 1 && cells[1] == 1; }
   double cell_volume() const;  // of the active directions (the column: dz per unit area)
 };
@@ -81,6 +85,9 @@ class Solver {
   double time() const;
   void set_time(double t);
   long long steps() const { return m_steps; }
+  // Steps rejected and redone smaller (each retry of a step counts once); restored from checkpoints.
+  long long rejected_steps() const { return m_rejected; }
+  void set_rejected_steps(long long r) { m_rejected = r; }
   void set_steps(long long s) { m_steps = s; }
   double g_eff(double t) const;
 
@@ -90,7 +97,9 @@ class Solver {
   void with_owned(const std::function<void(const double*)>& f) const;
 
   // One explicit step that lands on t_event if it is near (event = Limit::sample or cycle_end). Sets
-  // the lid from the state first (update_lid).
+  // the lid from the state first (update_lid). A step whose result is not admissible (positivity.hpp)
+  // is redone from the same state at half the step, up to settings().step_retries times; the step
+  // returned is the one taken (limit Limit::retry if it was redone).
   StepChoice step(double t_event, Limit event);
   // The active height: sets the lid plane from the current state (collective; the ceiling's plane
   // count when the lid is off) and returns it. rhs() and rates() compute the planes below it.
@@ -114,7 +123,9 @@ class Solver {
   // the mass returns to `target` (a mass_count().all) with u and T unchanged: the mass the density floor
   // added is taken back from the layer. Collective; returns the mass removed [m].
   double restore_mass(long long target);
-  FloorReport floors_total() const;                              // everything the floors have added so far (collective)
+  FloorTotals floors_total() const;  // everything the floors have added so far (collective)
+  // The floors' running sums over all ranks, exact (for checkpoints; collective).
+  std::array<core::ExactSum, 2> floor_sums_total() const;
   void set_floors_local(const FloorReport& r) { m_floors = r; }  // restores this rank's running totals
   const FloorReport& floors_local() const { return m_floors; }
   const Rates& last_rates() const { return m_last_rates; }  // global rates of the last step's start
@@ -174,8 +185,11 @@ class Solver {
     int lid;
   };
   std::vector<Zeroed> m_zeroed;
-  std::vector<double> m_frozen;  // the planes above the lid that the stepping TS holds, kept through a step
-  bool m_serial = false;         // one rank: serial_ghost_exchange instead of DMGlobalToLocal
+  // The stepping TS's vector kept through a step: the planes above the lid it holds (put back after the
+  // step), and with retries also those below (a rejected step starts again from them).
+  std::vector<double> m_kept;
+  long long m_rejected = 0;
+  bool m_serial = false;  // one rank: serial_ghost_exchange instead of DMGlobalToLocal
   // The planes below a lid can step and exchange on their own (Partial): one rank, or a 3-D grid (whole
   // columns per rank); not the 1-D column split in z over ranks.
   bool m_partial_ok = false;

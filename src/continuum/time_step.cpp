@@ -25,6 +25,8 @@ const char* limit_name(Limit l) {
       return "sample";
     case Limit::cycle_end:
       return "cycle_end";
+    case Limit::retry:
+      return "retry";
     case Limit::count:
       break;
   }

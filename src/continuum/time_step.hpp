@@ -10,6 +10,8 @@
 //   max_step    dt <= dt_max
 //   event       the step lands exactly on the next sampling instant or the end of the cycle (a step
 //               that would leave a sliver shorter than half a step is split into two equal ones)
+//   retry       the step chosen so left an inadmissible state and was redone at half its size (or a
+//               quarter, ...; Solver::step): counted instead of the limit that chose it
 // A physical limit below dt_floor is a collapse of the step: choose() throws a collective core::Error.
 #include <array>
 #include <cstdint>
@@ -21,7 +23,7 @@
 
 namespace continuum {
 
-enum class Limit : int { advective = 0, viscous, conductive, cooling, max_step, sample, cycle_end, count };
+enum class Limit : int { advective = 0, viscous, conductive, cooling, max_step, sample, cycle_end, retry, count };
 const char* limit_name(Limit l);
 
 // Fastest rates of one block (1/time), and the largest solid fraction seen (a diagnostic of the
@@ -52,6 +54,11 @@ class TimeStepPolicy {
   // The physical step alone (no event, no counting).
   double physical_dt(const Rates& rates, Limit* which = nullptr) const;
 
+  // A step counted under `from` was taken as `to` (a rejected step redone smaller: Limit::retry).
+  void recount(Limit from, Limit to) {
+    --m_counts[int(from)];
+    ++m_counts[int(to)];
+  }
   const std::array<std::uint64_t, int(Limit::count)>& counts() const { return m_counts; }
   std::array<std::uint64_t, int(Limit::count)>& counts() { return m_counts; }  // restored from checkpoints
   std::string summary() const;                                                 // "advective 52%, viscous 31%, ..."

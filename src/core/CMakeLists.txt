@@ -1,5 +1,6 @@
 add_library(shaker_core
   app.cpp
+  exact_sum.cpp
   log.cpp
   memory.cpp
   parameters.cpp

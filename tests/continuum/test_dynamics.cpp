@@ -10,8 +10,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "continuum/kernels/closures.hpp"
+#include "core/error.hpp"
 #include "core/rng.hpp"
 #include "solver_fixtures.hpp"
 
@@ -263,4 +267,58 @@ TEST(SoundWaves, FrequencyMatchesSoundSpeed) {
 TEST(SoundWaves, MusclKeepsTheSoundSpeed) {
   const auto r = sound_wave(continuum::FluxScheme::muscl);
   EXPECT_NEAR(r.measured / r.c, 1.0, 5e-3);
+}
+
+// Rejected steps (Solver::step, -cont_step_retries): a forward-Euler step many times its stable size
+// on a rough state leaves cells denser than space allows (n > 6/pi); the step is redone from the same
+// state at half the size until it does not. What must hold: the step taken is the first halving whose
+// result is admissible; its result is, bit for bit, that of a solver stepping that size directly (the
+// state was put back exactly before each retry; any stale value would change bits); the halving before
+// it was rightly rejected; and a retry budget that is too small stops the run with an error naming the
+// option.
+TEST(RejectedSteps, RedoneAtHalfTheStepFromTheSameState) {
+  const std::array<int, 3> cells{8, 8, 8};
+  const std::array<double, 3> dx{1, 1, 1};
+  const double D = 16.0;  // ~100 times the advective limit of the rough state
+  auto base = fixed_dt(box_settings(cells, dx, false), D, Scheme::euler);
+  base.model.closures.restitution = 1.0;
+  auto step_once = [&](double dt, int retries, continuum::StepChoice* choice = nullptr) {
+    auto s = base;
+    s.dt_max = dt;
+    s.step_retries = retries;
+    auto solver = std::make_unique<continuum::Solver>(PETSC_COMM_SELF, s);
+    set_field(*solver, rough_field(cells, dx));
+    const auto c = solver->step(1e300, Limit::cycle_end);
+    if (choice) *choice = c;
+    return solver;
+  };
+  auto inadmissible = [](const continuum::Solver& s) {
+    std::size_t bad = 0;
+    s.with_owned([&](const double* u) { bad = continuum::inadmissible_cells(s.box().owned_cells(), u); });
+    return bad;
+  };
+  EXPECT_GT(inadmissible(*step_once(D, 0)), 0u) << "the full step must be inadmissible for this test to test";
+  continuum::StepChoice c;
+  const auto retried = step_once(D, 8, &c);
+  const long long k = retried->rejected_steps();
+  ASSERT_GE(k, 1);
+  EXPECT_EQ(c.dt, std::ldexp(D, -int(k)));
+  EXPECT_EQ(c.limit, Limit::retry);
+  EXPECT_EQ(retried->policy().counts()[int(Limit::retry)], 1u);
+  EXPECT_EQ(retried->policy().counts()[int(Limit::max_step)], 0u);
+  EXPECT_EQ(retried->time(), c.dt);
+  EXPECT_EQ(inadmissible(*retried), 0u);
+  const auto direct = step_once(c.dt, 0);
+  std::vector<double> a, b;
+  retried->with_owned([&](const double* u) { a.assign(u, u + ndof * retried->box().owned_cells()); });
+  direct->with_owned([&](const double* u) { b.assign(u, u + ndof * direct->box().owned_cells()); });
+  EXPECT_EQ(a, b);
+  EXPECT_GT(inadmissible(*step_once(2 * c.dt, 0)), 0u);
+  try {
+    step_once(D, int(k) - 1);
+    ADD_FAILURE() << "too few retries must stop the run";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("-cont_step_retries"), std::string::npos) << e.what();
+  }
+  std::printf("rejected %lld times: dt %.4g -> %.4g\n", k, D, c.dt);
 }

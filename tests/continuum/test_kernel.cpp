@@ -481,7 +481,7 @@ TEST(Floors, ResetCountAndClassifyRawNegatives) {
   EXPECT_EQ(r.temperature_cells, 2);
   EXPECT_EQ(r.negative_cells, 2);         // n < 0 in cell 1, T < 0 in the dense cell 3
   EXPECT_EQ(r.vacuum_negative_cells, 1);  // cell 2
-  EXPECT_DOUBLE_EQ(r.mass_added, nf + 1e-7);
+  EXPECT_DOUBLE_EQ(r.mass_added.value(), nf + 1e-7);
   EXPECT_EQ(u[0], 1.0);
   EXPECT_EQ(u[4], 1.5);
   EXPECT_EQ(u[continuum::ndof], nf);

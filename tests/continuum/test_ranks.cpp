@@ -63,6 +63,10 @@ void compare_world_and_self(continuum::SolverSettings s, int steps, double top =
     EXPECT_EQ(differ, 0u) << "of " << w.size() << " values";
   }
   EXPECT_EQ(world.time(), self.time());
+  const auto tw = world.totals(), ts = self.totals();  // exact sums: the same bits (mass_drift)
+  EXPECT_EQ(tw.mass, ts.mass);
+  EXPECT_EQ(tw.energy, ts.energy);
+  for (int d = 0; d < 3; ++d) EXPECT_EQ(tw.momentum[d], ts.momentum[d]) << d;
 }
 
 }  // namespace
@@ -118,5 +122,54 @@ TEST(Ranks, LidIsRankIndependent) {
     s.active_density = 1e-5;
     s.active_margin = c.margin;
     compare_world_and_self(s, c.steps, c.top);
+  }
+}
+
+// A rejected step (Solver::step) is a collective decision: a fast blob in cells 1-2 of every direction
+// (rank 0's part on any 2-rank split; one forward-Euler step reaches one cell around it) makes the
+// step's result inadmissible there only, and both ranks must redo the step at the same smaller size.
+TEST(Ranks, RejectedStepsAreRankIndependent) {
+  ASSERT_EQ(testsupport::size(), 2);
+  auto s = box_settings({8, 8, 8}, {1, 1, 1}, false);
+  s.model.closures.restitution = 1.0;
+  s.scheme = continuum::Scheme::euler;
+  s.cfl = 1e9;
+  s.cooling_fraction = 1e9;
+  s.dt_max = 16.0;
+  s.dt_floor = 0;
+  auto blob = [](continuum::Solver& solver) {
+    solver.set_state([](int i, int j, int k, double* U) {
+      const bool in = i >= 1 && i <= 2 && j >= 1 && j <= 2 && k >= 1 && k <= 2;
+      const double n = in ? 0.9 : 0.5, ux = in ? 1.5 : 0.0, T = 1.0;
+      U[0] = n;
+      U[1] = n * ux;
+      U[2] = U[3] = 0;
+      U[4] = n * (0.5 * ux * ux + 1.5 * T);
+    });
+  };
+  continuum::Solver world(PETSC_COMM_WORLD, s), self(PETSC_COMM_SELF, s);
+  blob(world);
+  blob(self);
+  std::size_t bad_on_rank1 = 0;  // the full step's inadmissible cells on rank 1 (must be none)
+  {
+    auto once = s;
+    once.step_retries = 0;
+    continuum::Solver probe(PETSC_COMM_WORLD, once);
+    blob(probe);
+    probe.step(1e300, continuum::Limit::cycle_end);
+    probe.with_owned(
+        [&](const double* u) { bad_on_rank1 = continuum::inadmissible_cells(probe.box().owned_cells(), u); });
+    if (testsupport::rank() == 0) bad_on_rank1 = 0;
+  }
+  EXPECT_EQ(bad_on_rank1, 0u);
+  const auto a = world.step(1e300, continuum::Limit::cycle_end);
+  const auto b = self.step(1e300, continuum::Limit::cycle_end);
+  EXPECT_GE(self.rejected_steps(), 1);
+  EXPECT_EQ(world.rejected_steps(), self.rejected_steps());
+  EXPECT_EQ(a.dt, b.dt);
+  const auto w = gather_natural(world);
+  const auto m = gather_natural(self);
+  if (testsupport::rank() == 0) {
+    EXPECT_EQ(w, m);
   }
 }

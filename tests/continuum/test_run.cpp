@@ -143,6 +143,12 @@ static void restart_equals_unbroken(const std::string& name, const Opts& grid) {
   MPI_Barrier(PETSC_COMM_WORLD);
   const auto uc = read_state(PETSC_COMM_WORLD, dir + "/one/checkpoints/continuum-000000006.h5");
   EXPECT_TRUE(same_bits(ua, uc)) << "2-rank run and its 1-rank restart differ";
+  // The diagnostics too: the totals and the floors' sums are exact (core::ExactSum), so the mass drift
+  // and the floor's mass of cycles 4..6 on one rank are those of the 2-rank run to the bit.
+  for (const char* col : {"psi2", "mean", "mass_drift", "floor_mass", "negative_cells"})
+    EXPECT_TRUE(same_bits(read_column(PETSC_COMM_WORLD, dir + "/broken/results.h5", col),
+                          read_column(PETSC_COMM_WORLD, dir + "/one/results.h5", col)))
+        << col << ": the 1-rank restart's series differs from the 2-rank run's";
 }
 
 TEST(Run, RestartEqualsUnbrokenRunBitForBit) {
@@ -282,6 +288,8 @@ TEST(Run, BadOptionsAreRejectedBeforeAnythingIsWritten) {
   expect_error({{"-cont_scheme", "ssp2"}, {"-cont_stages", "1"}}, "-cont_stages");
   expect_error({{"-cont_active_threshold", "0.5"}}, "-cont_active_threshold");  // the lid's density below the floor
   expect_error({{"-cont_active_margin", "-1"}}, "-cont_active_margin");
+  expect_error({{"-cont_step_retries", "-1"}}, "-cont_step_retries");
+  expect_error({{"-cont_step_retries", "2.5"}}, "-cont_step_retries");  // not an integer
 }
 
 TEST(Run, ManyStageSchemesTakeTheirLongerStepsAndAgree) {
