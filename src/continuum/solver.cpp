@@ -208,6 +208,7 @@ double Solver::g_eff(double t) const {
 }
 
 void Solver::set_state(const std::function<void(int, int, int, double*)>& f) {
+  m_outside_write = true;
   double* u = nullptr;
   core::check_petsc(VecGetArray(m_u, &u), "VecGetArray");
   const Box& b = m_box;
@@ -250,12 +251,15 @@ int Solver::update_lid() {
   int high = -1;
   const std::size_t per_plane = std::size_t(m_box.size[0]) * std::size_t(m_box.size[1]);
   with_owned([&](const double* u) {
-    for (int k = m_box.size[2] - 1; k >= 0 && high < 0; --k)
-      for (std::size_t c = 0; c < per_plane; ++c)
-        if (u[ndof * (std::size_t(k) * per_plane + c)] > s.active_density) {
-          high = m_box.start[2] + k;
-          break;
-        }
+    // The planes from the lid up kept their state since the lid was set above every dense plane, so
+    // unless the state was set from outside since then, the scan starts below the lid.
+    const int top = m_outside_write ? m_box.size[2] : std::clamp(m_lid - m_box.start[2], 0, m_box.size[2]);
+    for (int k = top - 1; k >= 0 && high < 0; --k) {
+      const double* plane = u + ndof * std::size_t(k) * per_plane;
+      int any = 0;  // no early exit within a plane: the loop vectorises (most planes scanned are empty)
+      for (std::size_t c = 0; c < per_plane; ++c) any |= plane[ndof * c] > s.active_density;
+      if (any) high = m_box.start[2] + k;
+    }
   });
   int global_high = -1;
   MPI_Allreduce(&high, &global_high, 1, MPI_INT, MPI_MAX, m_comm);
@@ -437,7 +441,11 @@ StepChoice Solver::step(double t_event, Limit event) {
   if (c.dt == t_event - t) set_time(t_event);
   double* u = nullptr;
   core::check_petsc(VecGetArray(m_u, &u), "VecGetArray");
-  const FloorReport fr = enforce_floors(m_box, m_settings.model, u);
+  // The planes above the lid kept their state through the step, so the floors, which held there after
+  // the step that left them, are a no-op there: only the planes below are visited -- after a state set
+  // from outside (set_state, from_natural, restore_mass), all of them once.
+  const FloorReport fr = enforce_floors(m_outside_write ? m_box : active_box(), m_settings.model, u);
+  m_outside_write = false;
   core::check_petsc(VecRestoreArray(m_u, &u), "VecRestoreArray");
   add_floor_report(fr);
   ++m_steps;
@@ -530,6 +538,7 @@ double Solver::restore_mass(long long target) {
   const double excess = double(m.all - target), f = 1.0 - excess / double(m.dense);
   const double dense_n = vacuum_density(m_settings.model);
   double* u = nullptr;
+  m_outside_write = true;  // it may scale cells above the lid
   core::check_petsc(VecGetArray(m_u, &u), "VecGetArray");
   for (std::size_t c = 0; c < m_box.owned_cells(); ++c) {
     double* U = u + ndof * c;
@@ -552,6 +561,7 @@ void Solver::to_natural(Vec natural) const {
 }
 
 void Solver::from_natural(Vec natural) {
+  m_outside_write = true;
   core::check_petsc(DMDANaturalToGlobalBegin(m_dm, natural, INSERT_VALUES, m_u), "DMDANaturalToGlobal");
   core::check_petsc(DMDANaturalToGlobalEnd(m_dm, natural, INSERT_VALUES, m_u), "DMDANaturalToGlobal");
 }

@@ -189,6 +189,9 @@ class Solver {
   // step), and with retries also those below (a rejected step starts again from them).
   std::vector<double> m_kept;
   long long m_rejected = 0;
+  // The state was changed outside step() (set_state, from_natural, restore_mass) since the last step:
+  // the next lid scan and floors visit every plane, not only those below the lid.
+  bool m_outside_write = true;
   bool m_serial = false;  // one rank: serial_ghost_exchange instead of DMGlobalToLocal
   // The planes below a lid can step and exchange on their own (Partial): one rank, or a 3-D grid (whole
   // columns per rank); not the 1-D column split in z over ranks.

@@ -238,6 +238,45 @@ TEST(Kernel, LidIsAnAdiabaticCeilingAtItsPlane) {
 // The RHS vector's planes above the lid are zero however the lid moved since the vector was last written
 // (the solver clears only what an unchanged vector may hold: Solver::rhs_impl), and a vector changed in
 // between is cleared whole.
+// Between steps the lid scan and the floors visit only the planes below the lid (those above kept their
+// state); a state set from outside (set_state, from_natural) must be scanned whole: a layer raised
+// between two steps moves the lid up at the next step (a scan from the old lid down would keep it at 10).
+TEST(Kernel, LidFollowsAStateSetBetweenSteps) {
+  auto s = base({5, 4, 40}, true);
+  s.model.flux = FluxScheme::muscl_z;
+  s.active_margin = 2;
+  s.active_density = 0.5;
+  s.dt_max = 1e-4;
+  auto layer = [&](continuum::Solver& solver, double top) {
+    solver.set_state([&](int, int, int k, double* U) {
+      const double z = (k + 0.5) * 0.25, n = z < top ? 0.8 : 1e-6;
+      U[0] = n;
+      U[1] = U[2] = U[3] = 0;
+      U[4] = 1.5 * n * 0.5;
+    });
+  };
+  continuum::Solver solver(PETSC_COMM_SELF, s), other(PETSC_COMM_SELF, s);
+  layer(solver, 2.0);
+  solver.step(1e300, continuum::Limit::cycle_end);
+  solver.step(1e300, continuum::Limit::cycle_end);
+  EXPECT_EQ(solver.lid(), 10);
+  layer(solver, 7.0);
+  solver.step(1e300, continuum::Limit::cycle_end);
+  EXPECT_EQ(solver.lid(), 30) << "set_state";
+  layer(solver, 2.0);
+  solver.step(1e300, continuum::Limit::cycle_end);
+  EXPECT_EQ(solver.lid(), 10);
+  layer(other, 7.0);
+  Vec nat_other = other.create_natural(), nat = solver.create_natural();
+  other.to_natural(nat_other);
+  VecCopy(nat_other, nat);
+  solver.from_natural(nat);
+  VecDestroy(&nat);
+  VecDestroy(&nat_other);
+  solver.step(1e300, continuum::Limit::cycle_end);
+  EXPECT_EQ(solver.lid(), 30) << "from_natural";
+}
+
 TEST(Kernel, PlanesAboveTheLidGetAZeroRhsWhereverTheLidWas) {
   auto s = base({5, 4, 40}, true);
   s.model.flux = FluxScheme::muscl_z;
