@@ -72,7 +72,9 @@ def main():
     for name, good, value in checks:
         ok &= bool(good)
         print(f"{name}: {'ok' if good else 'FAIL'} ({value})")
-    print(f"max nu {s['nu_max'].max():.4f}, min dt {s['dt_min'].min():.3e}, z_cm {s['mean'][-1]:.4f}")
+    rejected = int(s["rejected_steps"][-1]) if "rejected_steps" in s else 0
+    print(f"max nu {s['nu_max'].max():.4f}, min dt {s['dt_min'].min():.3e}, z_cm {s['mean'][-1]:.4f}, "
+          f"steps rejected and redone smaller {rejected}")
     return 0 if ok else 1
 
 
