@@ -42,7 +42,7 @@ FloorReport enforce_floors(const Box& box, const ModelParams& model, double* u_o
 // half the step (Solver::step, -cont_step_retries; docs/continuum.md "Rejected steps"): the one collapse
 // seen (a stripe's cold free surface, n ~ 1e36 within one step) was an instability of that step's size.
 // Negative n or T is not a rejection: the floors repair them, and at a cold, fast-moving dense base they
-// occur at any step size (T at the floor, its internal energy 1e-5 of the kinetic).
+// occur at any step size (T at the floor, its internal energy ~2.5e-5 of the kinetic).
 inline constexpr double admissible_density = 6.0 / 3.14159265358979323846;
 // Cells of the first `cells` (ndof values each) that are not admissible.
 std::size_t inadmissible_cells(std::size_t cells, const double* u);
