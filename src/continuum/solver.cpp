@@ -408,7 +408,7 @@ StepChoice Solver::step(double t_event, Limit event) {
     core::check_petsc(TSSetTimeStep(ts, c.dt), "TSSetTimeStep");
     core::check_petsc(TSStep(ts), "TSStep");
     long long bad = 0;
-    if (frozen1 > kept0 || retries > 0) {
+    if (frozen1 > kept0) {  // always with retries (kept0 = 0)
       core::check_petsc(VecGetArray(m_u, &uf), "VecGetArray");
       std::copy(m_kept.begin() + std::ptrdiff_t(frozen0 - kept0), m_kept.end(), uf + frozen0);
       if (retries > 0) bad = static_cast<long long>(inadmissible_cells(active_cells, uf));
@@ -468,16 +468,15 @@ std::array<core::ExactSum, 2> Solver::floor_sums_total() const {
 }
 
 FloorTotals Solver::floors_total() const {
-  const core::ExactSum sums[2] = {m_floors.mass_added, m_floors.energy_added};
-  const std::vector<double> gd = core::exact_allreduce(m_comm, sums);
+  const auto sums = floor_sums_total();
   long long c[4] = {m_floors.density_cells, m_floors.temperature_cells, m_floors.negative_cells,
                     m_floors.vacuum_negative_cells},
             gc[4];
   MPI_Allreduce(c, gc, 4, MPI_LONG_LONG, MPI_SUM, m_comm);
   const double v = m_settings.cell_volume();
   FloorTotals r;
-  r.mass_added = gd[0] * v;
-  r.energy_added = gd[1] * v;
+  r.mass_added = sums[0].value() * v;
+  r.energy_added = sums[1].value() * v;
   r.density_cells = gc[0];
   r.temperature_cells = gc[1];
   r.negative_cells = gc[2];
