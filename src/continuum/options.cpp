@@ -90,8 +90,9 @@ const core::ParamTable& options_table() {
               Range::nonnegative(1))
         .integer("step_retries", 8, "1",
                  "a step that leaves a cell with a non-finite value or a solid fraction above 1 is redone at half "
-                 "the step, up to this many times (then the run stops); 0: never",
+                 "the step, up to this many times (then the run stops; a restart may raise it); 0: never",
                  Range::closed(0, 60))
+        .restartable()
         .real("initial_temperature", 0.1, "m g sigma", "temperature of the initial slab", Range::left_open(0, 100))
         .real("initial_noise", 0.01, "1", "relative amplitude of the initial column-density perturbation",
               Range::closed(0, 0.5))
