@@ -8,7 +8,7 @@
 
 #include "continuum/boundary.hpp"
 #include "core/error.hpp"
-#include "core/exact_sum.hpp"
+#include "core/exact_reduce.hpp"
 
 namespace continuum {
 

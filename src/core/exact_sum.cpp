@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/exact_reduce.hpp"
 
 namespace core {
 

@@ -5,11 +5,7 @@
 // 128 bits. For diagnostics over a grid (the continuum's mass, momentum and energy): the total is the
 // same bits on 1 and 2 ranks, where a plain MPI_Allreduce of partial double sums differs at 1e-14.
 // Range: the sum of the terms' magnitudes must stay below 2^46 (checked, so the integers cannot
-// overflow).
-#include <mpi.h>
-
-#include <span>
-#include <vector>
+// overflow). No MPI here (kernels use the class); the reduction over ranks: core/exact_reduce.hpp.
 
 namespace core {
 
@@ -38,10 +34,5 @@ class ExactSum {
   __int128 m_sum = 0;
   double m_magnitude = 0;
 };
-
-// The sums of `local` over all ranks of comm (collective; every rank gets the same bits), as sums (for
-// storing them exactly) or as their values.
-std::vector<ExactSum> exact_allreduce_sums(MPI_Comm comm, std::span<const ExactSum> local);
-std::vector<double> exact_allreduce(MPI_Comm comm, std::span<const ExactSum> local);
 
 }  // namespace core

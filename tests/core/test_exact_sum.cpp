@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "core/exact_sum.hpp"
+#include "core/exact_reduce.hpp"
 
 namespace {
 double sum_of(const std::vector<double>& v) {
