@@ -254,12 +254,12 @@ int Solver::update_lid() {
     // The planes from the lid up kept their state since the lid was set above every dense plane, so
     // unless the state was set from outside since then, the scan starts below the lid.
     const int top = m_outside_write ? m_box.size[2] : std::clamp(m_lid - m_box.start[2], 0, m_box.size[2]);
-    for (int k = top - 1; k >= 0 && high < 0; --k) {
-      const double* plane = u + ndof * std::size_t(k) * per_plane;
-      int any = 0;  // no early exit within a plane: the loop vectorises (most planes scanned are empty)
-      for (std::size_t c = 0; c < per_plane; ++c) any |= plane[ndof * c] > s.active_density;
-      if (any) high = m_box.start[2] + k;
-    }
+    for (int k = top - 1; k >= 0 && high < 0; --k)
+      for (std::size_t c = 0; c < per_plane; ++c)
+        if (u[ndof * (std::size_t(k) * per_plane + c)] > s.active_density) {
+          high = m_box.start[2] + k;
+          break;
+        }
   });
   int global_high = -1;
   MPI_Allreduce(&high, &global_high, 1, MPI_INT, MPI_MAX, m_comm);

@@ -235,9 +235,6 @@ TEST(Kernel, LidIsAnAdiabaticCeilingAtItsPlane) {
       }
 }
 
-// The RHS vector's planes above the lid are zero however the lid moved since the vector was last written
-// (the solver clears only what an unchanged vector may hold: Solver::rhs_impl), and a vector changed in
-// between is cleared whole.
 // Between steps the lid scan and the floors visit only the planes below the lid (those above kept their
 // state); a state set from outside (set_state, from_natural) must be scanned whole: a layer raised
 // between two steps moves the lid up at the next step (a scan from the old lid down would keep it at 10).
@@ -277,6 +274,9 @@ TEST(Kernel, LidFollowsAStateSetBetweenSteps) {
   EXPECT_EQ(solver.lid(), 30) << "from_natural";
 }
 
+// The RHS vector's planes above the lid are zero however the lid moved since the vector was last written
+// (the solver clears only what an unchanged vector may hold: Solver::rhs_impl), and a vector changed in
+// between is cleared whole.
 TEST(Kernel, PlanesAboveTheLidGetAZeroRhsWhereverTheLidWas) {
   auto s = base({5, 4, 40}, true);
   s.model.flux = FluxScheme::muscl_z;
