@@ -312,43 +312,45 @@ __attribute__((target("avx2"))) void block_avx2(const core::Philox4x32& rng, std
   }
 }
 
-// The same for 16 counters per iteration with AVX-512F. The failed words are not handled inside the
-// loop (that branch would be taken by half of the iterations, at random): their output positions and
-// words are appended branch-free to a list (compress-store) and finished after the loop.
+// The same with AVX-512F, 16 counters per iteration held as two vectors of 8 counters, each counter
+// word in the low half of a 64-bit lane (the "split" form): _mm512_mul_epu32 then gives a round's
+// 32 x 32 -> 64-bit product of all 8 lanes at once, hi is one shift, lo is the product itself (its
+// high half is ignored by the next multiply), and a round's two xors are one ternary-logic op: 6 ops
+// per round per vector, against 9 for 16 counters in 32-bit lanes, and a shorter dependency chain.
+// The words then stay in 64-bit lanes for the ziggurat (64-bit gather indices, no widening), and the
+// value is formed as the double 8 + m X 2^-49 (the product or-ed into the mantissa of 8) minus 8,
+// exactly m X 2^-49 as before. 3.99 -> 3.65 ns per counter (docs/benchmarks.md, 2026-12-24). The rare
+// failed words (0.43 %; some word of an iteration's 64 in 24 % of the iterations) are finished after
+// the loop from a list that each iteration appends to without a branch.
 // GCC 12 warns falsely about the _mm512_undefined_*() placeholders inside its own AVX-512 intrinsics
 // (GCC bug 105593); nothing here reads an uninitialised value.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #define SH_AVX512 __attribute__((target("avx512f")))
-SH_AVX512 __attribute__((always_inline)) inline void mulhilo16(__m512i m, __m512i x, __m512i& hi, __m512i& lo) {
-  const __m512i even = _mm512_mul_epu32(x, m);
-  const __m512i odd = _mm512_mul_epu32(_mm512_srli_epi64(x, 32), m);
-  lo = _mm512_mask_blend_epi32(0xaaaa, even, _mm512_slli_epi64(odd, 32));
-  hi = _mm512_mask_blend_epi32(0xaaaa, _mm512_srli_epi64(even, 32), odd);
+// One Philox round on 8 counters in split form.
+SH_AVX512 __attribute__((always_inline)) inline void round8(__m512i& x0, __m512i& x1, __m512i& x2, __m512i& x3,
+                                                            __m512i m0, __m512i m1, __m512i k0, __m512i k1) {
+  const __m512i p0 = _mm512_mul_epu32(x0, m0), p1 = _mm512_mul_epu32(x2, m1);
+  x0 = _mm512_ternarylogic_epi64(_mm512_srli_epi64(p1, 32), x1, k0, 0x96);  // hi1 ^ x1 ^ k0
+  x1 = p1;                                                                  // lo1 (high half ignored)
+  x2 = _mm512_ternarylogic_epi64(_mm512_srli_epi64(p0, 32), x3, k1, 0x96);  // hi0 ^ x3 ^ k1
+  x3 = p0;                                                                  // lo0
 }
 
-// Values of 16 words (lanes 0-7 in z_lo, 8-15 in z_hi) and the mask of those that failed.
-SH_AVX512 __attribute__((always_inline)) inline __mmask16 ziggurat16(const Tables32& t, __m512i w, __m512d& z_lo,
-                                                                     __m512d& z_hi) {
-  const __m512i layer = _mm512_and_si512(w, _mm512_set1_epi32(layers32 - 1));
-  const __m512i m = _mm512_srli_epi32(w, m_shift);
-  const __m512i sign = _mm512_slli_epi32(_mm512_and_si512(w, _mm512_set1_epi32(sign_bit)), 31 - layer_bits);
-  const auto* table = reinterpret_cast<const long long*>(t.entry);
-  unsigned accept = 0;
-  for (int h = 0; h < 2; ++h) {
-    const __m256i l = h ? _mm512_extracti64x4_epi64(layer, 1) : _mm512_castsi512_si256(layer);
-    const __m512i e = _mm512_i32gather_epi64(l, table, 8);
-    const __m512i m64 = _mm512_cvtepu32_epi64(h ? _mm512_extracti64x4_epi64(m, 1) : _mm512_castsi512_si256(m));
-    const __m512i s64 = _mm512_slli_epi64(
-        _mm512_cvtepu32_epi64(h ? _mm512_extracti64x4_epi64(sign, 1) : _mm512_castsi512_si256(sign)), 32);
-    accept |= unsigned(_mm512_cmpgt_epi64_mask(_mm512_srli_epi64(e, 32), m64)) << (8 * h);
-    const __m512i p = _mm512_mul_epu32(m64, e);  // m X < 2^52, converted exactly as in value4
-    const __m512d mag = _mm512_sub_pd(_mm512_castsi512_pd(_mm512_or_si512(p, _mm512_set1_epi64(0x4330000000000000))),
-                                      _mm512_set1_pd(0x1.0p52));
-    (h ? z_hi : z_lo) =
-        _mm512_castsi512_pd(_mm512_xor_si512(_mm512_castpd_si512(_mm512_mul_pd(mag, _mm512_set1_pd(value_unit))), s64));
-  }
-  return __mmask16(~accept);
+// Values of the 8 words in the low halves of w's lanes, and the mask of those that pass the rectangle
+// test (bit 2 l for lane l: a 32-bit compare of the low halves).
+SH_AVX512 __attribute__((always_inline)) inline __mmask16 ziggurat8x64(const Tables32& t, __m512i w, __m512d& z) {
+  const __m512i e = _mm512_i64gather_epi64(_mm512_and_si512(w, _mm512_set1_epi64(layers32 - 1)),
+                                           reinterpret_cast<const long long*>(t.entry), 8);
+  const __m512i m = _mm512_srli_epi32(w, m_shift);  // low halves: m (21 bits)
+  const __mmask16 pass = _mm512_mask_cmplt_epu32_mask(0x5555, m, _mm512_srli_epi64(e, 32));
+  const __m512i p = _mm512_mul_epu32(m, e);  // m X < 2^52
+  const __m512d mag = _mm512_sub_pd(_mm512_castsi512_pd(_mm512_or_si512(p, _mm512_set1_epi64(0x4020000000000000))),
+                                    _mm512_set1_pd(8.0));
+  // The sign, bit 10 of the word, moved to bit 63 and xor-ed in: mag ^ (s & 2^63).
+  z = _mm512_castsi512_pd(_mm512_ternarylogic_epi64(_mm512_castpd_si512(mag), _mm512_slli_epi64(w, 63 - layer_bits),
+                                                    _mm512_set1_epi64(std::int64_t(std::uint64_t(1) << 63)), 0x78));
+  return pass;
 }
 
 // out[4 j + k] for 8 counters from rows r_k (lane j = counter j).
@@ -369,62 +371,74 @@ SH_AVX512 __attribute__((always_inline)) inline void store4x8(double* out, __m51
 
 SH_AVX512 void block_avx512(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0, std::size_t count,
                             double* out) {
+  constexpr int V = 2;  // vectors of 8 counters per iteration (1: 4.5 ns per counter, 4: 4.4, 2: 3.7)
+  constexpr std::size_t per = 8 * std::size_t(V);  // counters per iteration
   const Tables32& t = tables32();
   const auto key = rng.key();
   const auto c0 = core::Philox4x32::counter(a, b0);
-  const __m512i m0 = _mm512_set1_epi32(int(philox_m0)), m1 = _mm512_set1_epi32(int(philox_m1));
+  const __m512i m0 = _mm512_set1_epi64(philox_m0), m1 = _mm512_set1_epi64(philox_m1);
   __m512i k0[10], k1[10];
   for (int r = 0; r < 10; ++r) {
-    k0[r] = _mm512_set1_epi32(int(key[0] + std::uint32_t(r) * philox_w0));
-    k1[r] = _mm512_set1_epi32(int(key[1] + std::uint32_t(r) * philox_w1));
+    k0[r] = _mm512_set1_epi64(std::uint32_t(key[0] + std::uint32_t(r) * philox_w0));
+    k1[r] = _mm512_set1_epi64(std::uint32_t(key[1] + std::uint32_t(r) * philox_w1));
   }
-  const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const __m512i pos4 = _mm512_slli_epi32(iota, 2);  // 4 j: output position of word 0 of counter j
-  // Failed words (output position, word) in block order; at most 64 per 16 counters. Position and
-  // count are 32-bit: the caller passes blocks of fewer than 2^29 counters.
-  constexpr std::size_t list_cap = 1024;
-  alignas(64) std::int32_t pos[list_cap + 64];
-  alignas(64) std::uint32_t word[list_cap + 64];
+  const __m512i iota = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
+  struct Failed {
+    alignas(64) std::uint64_t words[V][4][8];
+    std::uint64_t rejected[V];
+    std::size_t c;
+  };
+  constexpr std::size_t list_cap = 8;
+  alignas(64) Failed failed[list_cap + 1];
   std::size_t listed = 0;
   auto finish = [&] {
-    for (std::size_t l = 0; l < listed; ++l) {
-      const std::size_t p = std::size_t(pos[l]);
-      out[p] = slow32(rng, a, b0 + p / 4, int(p % 4), word[l]);
-    }
+    for (std::size_t f = 0; f < listed; ++f)
+      for (int h = 0; h < V; ++h)
+        for (std::uint64_t bits = failed[f].rejected[h]; bits; bits &= bits - 1) {
+          const int bit = __builtin_ctzll(bits), k = bit / 16, l = (bit % 16) / 2;
+          const std::size_t j = failed[f].c + std::size_t(8 * h + l);
+          out[4 * j + std::size_t(k)] = slow32(rng, a, b0 + j, k, std::uint32_t(failed[f].words[h][k][l]));
+        }
     listed = 0;
   };
-  alignas(64) double tail[64];  // the last, partial iteration: only its first count - c counters are kept
-  for (std::size_t c = 0; c < count; c += 16) {
-    const bool partial = c + 16 > count;
-    const __mmask16 valid = partial ? __mmask16((1u << (count - c)) - 1) : __mmask16(0xffff);
-    __m512i x0 = _mm512_add_epi32(_mm512_set1_epi32(int(c0[0] + std::uint32_t(c))), iota);
-    __m512i x1 = _mm512_set1_epi32(int(c0[1])), x2 = _mm512_set1_epi32(int(c0[2]));
-    __m512i x3 = _mm512_set1_epi32(int(c0[3]));
-    for (int r = 0; r < 10; ++r) {
-      __m512i hi0, lo0, hi1, lo1;
-      mulhilo16(m0, x0, hi0, lo0);
-      mulhilo16(m1, x2, hi1, lo1);
-      x0 = _mm512_xor_si512(_mm512_xor_si512(hi1, x1), k0[r]);
-      x1 = lo1;
-      x2 = _mm512_xor_si512(_mm512_xor_si512(hi0, x3), k1[r]);
-      x3 = lo0;
+  alignas(64) double tail[4 * per];  // the last, partial iteration: only its first count - c counters are kept
+  for (std::size_t c = 0; c < count; c += per) {
+    const bool partial = c + per > count;
+    const std::size_t valid = partial ? count - c : per;
+    __m512i x[V][4];
+    const __m512i first = _mm512_add_epi64(_mm512_set1_epi64(std::uint32_t(c0[0] + std::uint32_t(c))), iota);
+    for (int h = 0; h < V; ++h) {
+      x[h][0] = _mm512_add_epi64(first, _mm512_set1_epi64(8 * h));
+      x[h][1] = _mm512_set1_epi64(c0[1]);
+      x[h][2] = _mm512_set1_epi64(c0[2]);
+      x[h][3] = _mm512_set1_epi64(c0[3]);
     }
-    const __m512i w[4] = {x0, x1, x2, x3};
-    __m512d z[4][2];
+    for (int r = 0; r < 10; ++r)
+      for (int h = 0; h < V; ++h) round8(x[h][0], x[h][1], x[h][2], x[h][3], m0, m1, k0[r], k1[r]);
     double* o = partial ? tail : out + 4 * c;
-    const __m512i base = _mm512_add_epi32(pos4, _mm512_set1_epi32(int(4 * c)));
-    for (int k = 0; k < 4; ++k) {
-      const __mmask16 rej = ziggurat16(t, w[k], z[k][0], z[k][1]) & valid;
-      // Compress in registers, then a plain store (the memory form of vpcompressd is microcoded and
-      // slow on some CPUs); the arrays have 16 entries of slack for the full-width store.
-      _mm512_storeu_si512(pos + listed, _mm512_maskz_compress_epi32(rej, _mm512_add_epi32(base, _mm512_set1_epi32(k))));
-      _mm512_storeu_si512(word + listed, _mm512_maskz_compress_epi32(rej, w[k]));
-      listed += std::size_t(__builtin_popcount(unsigned(rej)));
+    Failed& slot = failed[listed];
+    std::uint64_t any = 0;
+    for (int h = 0; h < V; ++h) {
+      __m512d z[4];
+      std::uint64_t pass = 0;
+      for (int k = 0; k < 4; ++k) {
+        pass |= std::uint64_t(ziggurat8x64(t, x[h][k], z[k])) << (16 * k);
+        _mm512_store_si512(slot.words[h][k], x[h][k]);
+      }
+      store4x8(o + 32 * h, z[0], z[1], z[2], z[3]);
+      std::uint64_t keep = 0x5555555555555555u;
+      if (partial) {
+        keep = 0;
+        for (int l = 0; l < 8; ++l)
+          if (std::size_t(8 * h + l) < valid) keep |= std::uint64_t(0x0001000100010001) << (2 * l);
+      }
+      slot.rejected[h] = ~pass & keep;
+      any |= slot.rejected[h];
     }
-    store4x8(o, z[0][0], z[1][0], z[2][0], z[3][0]);
-    store4x8(o + 32, z[0][1], z[1][1], z[2][1], z[3][1]);
-    if (partial) std::memcpy(out + 4 * c, tail, sizeof(double) * 4 * (count - c));
-    if (listed > list_cap) finish();  // (the list is finished after the block's values are stored)
+    slot.c = c;
+    listed += any != 0;
+    if (partial) std::memcpy(out + 4 * c, tail, sizeof(double) * 4 * valid);
+    if (listed == list_cap) finish();  // (after the iteration's values are stored)
   }
   finish();
 }

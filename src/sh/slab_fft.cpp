@@ -59,6 +59,7 @@ SlabFft::SlabFft(MPI_Comm comm, int nx, int ny) : m_comm(comm), m_nx(nx), m_ny(n
   m_real = AlignedBuffer<double>(std::max<std::size_t>(1, std::size_t(m_rows.count)) * m_rstride);
   m_rowc = AlignedBuffer<Complex>(std::max<std::size_t>(1, std::size_t(m_rows.count)) * m_cstride);
   m_colwork = AlignedBuffer<Complex>(std::size_t(kCols) * m_sstride);
+  m_colout = AlignedBuffer<Complex>(std::size_t(kCols) * m_sstride);
 
   if (m_size > 1) {
     m_fwd_counts.resize(m_size);
@@ -111,14 +112,26 @@ SlabFft::~SlabFft() {
 // small m_colwork buffer (kept in cache) and transformed out of place into the spectrum, or transformed
 // out of the spectrum into it and then scattered, so the spectrum is touched once per direction instead
 // of twice (transpose, then a separate c2c pass over the whole field). Same plans, same bits.
-void SlabFft::rows_to_columns(Complex* spec) {
+void SlabFft::rows_to_columns(Complex* spec, ColumnOp col_op, void* col_ctx) {
   const std::size_t cs = m_sstride;
+  // Column ml (block position b) goes into the spectrum, or into m_colout and on to col_op.
+  auto dest = [&](int ml, int b) {
+    return col_op ? m_colout.data() + std::size_t(b) * cs : spec + std::size_t(ml) * cs;
+  };
+  auto hand_over = [&](int ml, Complex* col) {
+    if (!col_op) return;
+    const int m = m_cols.start + ml;
+    if (m == 0 || 2 * m == m_nx) make_hermitian(col, m_ny);  // as finish_forward
+    col_op(col_ctx, ml, col);
+  };
   if (m_size == 1) {
     for (int c0 = 0; c0 < m_cols.count; c0 += kCols) {
       const int nc = std::min(kCols, m_cols.count - c0);
       transpose(m_colwork.data(), cs, m_rowc.data() + c0, m_cstride, nc, m_rows.count);
-      for (int b = 0; b < nc; ++b)
-        fftw_execute_dft(m_cfwd, fc(m_colwork.data() + b * cs), fc(spec + std::size_t(c0 + b) * cs));
+      for (int b = 0; b < nc; ++b) {
+        fftw_execute_dft(m_cfwd, fc(m_colwork.data() + b * cs), fc(dest(c0 + b, b)));
+        hand_over(c0 + b, dest(c0 + b, b));
+      }
     }
     return;
   }
@@ -133,7 +146,8 @@ void SlabFft::rows_to_columns(Complex* spec) {
       std::memcpy(static_cast<void*>(m_colwork.data() + m_all_rows[p].start),
                   m_recv.data() + m_fwd_rdispls[p] / 2 + std::size_t(ml) * nr, sizeof(Complex) * nr);
     }
-    fftw_execute_dft(m_cfwd, fc(m_colwork.data()), fc(spec + std::size_t(ml) * cs));
+    fftw_execute_dft(m_cfwd, fc(m_colwork.data()), fc(dest(ml, 0)));
+    hand_over(ml, dest(ml, 0));
   }
 }
 
@@ -207,6 +221,17 @@ void SlabFft::backward(const Complex* spec) {
 
 void SlabFft::round_trip(const Complex* in, Complex* out, RowOp op, void* ctx) {
   columns_to_rows(in);
+  row_pass(op, ctx);
+  finish_forward(out);
+}
+
+void SlabFft::round_trip(const Complex* in, RowOp op, void* ctx, ColumnOp col_op, void* col_ctx) {
+  columns_to_rows(in);
+  row_pass(op, ctx);
+  rows_to_columns(nullptr, col_op, col_ctx);
+}
+
+void SlabFft::row_pass(RowOp op, void* ctx) {
   // Row by row (c2r, op, r2c) when the local real field would not stay in cache between passes (256 KiB:
   // half an L2 of the machines measured); below that, each pass over all rows is faster (42^2: the
   // interleaved rows were ~1.5 % slower, 1024^2: 0.1 FFT pair faster; docs/benchmarks.md).
@@ -223,7 +248,6 @@ void SlabFft::round_trip(const Complex* in, Complex* out, RowOp op, void* ctx) {
     for (int jl = 0; jl < m_rows.count; ++jl) op(ctx, row(jl), m_nx);
     for (int jl = 0; jl < m_rows.count; ++jl) row_r2c(jl);
   }
-  finish_forward(out);
 }
 
 std::vector<double> SlabFft::local_rows() const {

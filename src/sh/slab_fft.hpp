@@ -70,6 +70,13 @@ class SlabFft {
   // over the whole real field. real() holds op's rows afterwards. in and out may be the same array.
   using RowOp = void (*)(void* ctx, double* row, int nx);
   void round_trip(const Complex* in, Complex* out, RowOp op, void* ctx);
+  // The same, but each column of the result (local column ml, ny values, the kx = 0 and nx/2 columns
+  // made Hermitian as forward() does) is handed to col_op(col_ctx, ml, column) in a small buffer while
+  // it is in cache, in increasing ml, instead of being stored: the caller consumes the transform column
+  // by column (the SH update), so the result never goes through memory. `in` may be written by col_op
+  // for the columns already handed over (it is not read again).
+  using ColumnOp = void (*)(void* ctx, int ml, const Complex* column);
+  void round_trip(const Complex* in, RowOp op, void* ctx, ColumnOp col_op, void* col_ctx);
 
   // The local real rows packed without padding (rows() * nx values, x fastest), and the whole field
   // gathered in natural order on rank `root` (empty elsewhere).
@@ -77,7 +84,10 @@ class SlabFft {
   std::vector<double> gather_real(int root = 0) const;
 
  private:
-  void rows_to_columns(Complex* spec);        // m_rowc -> spec: transpose and column c2c
+  // m_rowc -> spec: transpose and column c2c; with col_op, each column instead into m_colout, made
+  // Hermitian where kx = 0 or nx/2, and handed to col_op (spec unused)
+  void rows_to_columns(Complex* spec, ColumnOp col_op = nullptr, void* col_ctx = nullptr);
+  void row_pass(RowOp op, void* ctx);         // m_rowc -> op on every real row -> m_rowc
   void columns_to_rows(const Complex* spec);  // spec -> m_rowc: column c2c and transpose
   void row_r2c(int jl);                       // m_real row jl -> m_rowc row jl
   void row_c2r(int jl);                       // m_rowc row jl -> m_real row jl
@@ -93,6 +103,7 @@ class SlabFft {
   AlignedBuffer<Complex> m_rowc;     // rows x cstride: r2c output / c2r input
   static constexpr int kCols = 8;    // columns per block of the fused transpose + column c2c
   AlignedBuffer<Complex> m_colwork;  // kCols x sstride: the column transforms' out-of-place side
+  AlignedBuffer<Complex> m_colout;   // kCols x sstride: forward columns handed to a ColumnOp
   std::vector<Complex> m_send, m_recv;
   std::vector<int> m_fwd_counts, m_fwd_displs, m_bwd_counts, m_bwd_displs;  // in doubles
   std::vector<int> m_fwd_rcounts, m_fwd_rdispls, m_bwd_rcounts, m_bwd_rdispls;

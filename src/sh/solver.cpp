@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <utility>
 
 #if defined(__x86_64__)
@@ -144,22 +145,6 @@ void cube_row(Isa isa, double* r, int n, double inv_n) {
 
 }  // namespace
 
-void Solver::nonlinear(Complex* out) {
-  // -psi^3 on each real row inside SlabFft::round_trip (row by row between the row transforms on large
-  // fields; the same bits as the cube over the whole field between backward() and forward()).
-  struct Cube {
-    Isa isa;
-    double inv_n;
-  } cube{m_set.isa, 1.0 / double(m_set.grid.points())};
-  m_fft.round_trip(
-      m_psi.data(), out,
-      [](void* ctx, double* row, int nx) {
-        const Cube& c = *static_cast<const Cube*>(ctx);
-        cube_row(c.isa, row, nx, c.inv_n);
-      },
-      &cube);
-}
-
 namespace {
 
 // One column's update psi <- e psi + q N (+ q' N_prev) (+ sd xi); psi is read and written once.
@@ -300,59 +285,84 @@ void update_column(Isa isa, const ColumnArgs& c) {
 }  // namespace
 
 void Solver::step() {
-  nonlinear(m_nl.data());
   const bool etd2 = m_set.scheme == Scheme::etd2;
-  const bool use_prev = etd2 && m_have_prev;
-  const bool first_etd2 = etd2 && !m_have_prev;
-  const std::size_t stride = m_fft.spec_stride();
-  const int nx = m_set.grid.nx, ny = m_set.grid.ny;
-  const bool philox32 = m_set.noise_generator == NoiseGenerator::philox4x32;
-  const Isa isa = m_set.isa;
   // etd2 has no N^{n-1} on its first step: that step is etd1 (q = dt phi1(L dt)).
   std::vector<double> q_first;
-  // The noise is drawn for a chunk of columns at a time (m_xi, at most ~32 KB, so it stays in cache
-  // until the update reads it).
-  const int chunk = int(m_xi.size()) / ny;
-  for (int ml = 0; ml < m_fft.cols(); ++ml) {
-    const int m = m_fft.col_start() + ml;
-    const Complex* xi = m_xi.data() + std::size_t(ml % chunk) * std::size_t(ny);
-    if (m_noisy && ml % chunk == 0) {
-      const int cols = std::min(chunk, m_fft.cols() - ml);
-      if (philox32)
-        draw_columns_noise(m_noise_rng32, std::uint64_t(m_step), nx, ny, m, cols, m_xi.data(), isa);
-      else
-        for (int c = 0; c < cols; ++c)
-          draw_column_noise(m_noise_rng, std::uint64_t(m_step), nx, ny, m + c, m_xi.data() + std::size_t(c) * ny);
-    }
-    const std::size_t base = std::size_t(ml) * stride;
-    Complex* psi = m_psi.data() + base;
-    const Complex* nl = m_nl.data() + base;
-    const Complex* nlp = m_nl_prev.data() + base;
-    const double *e = m_e.data() + base, *qp = m_qp.data() + base, *sd = m_sd.data() + base;
-    const double* q = m_q.data() + base;
-    if (first_etd2) {
-      q_first.resize(std::size_t(ny));
-      for (int n = 0; n < ny; ++n) q_first[n] = e[n] == 0 ? 0.0 : m_set.dt * phi1(m_rate[base + n] * m_set.dt);
-      q = q_first.data();
-    }
-    const ColumnArgs args{ny, psi, nl, nlp, xi, e, q, qp, sd};
-    if (use_prev) {
-      if (m_noisy)
-        update_column<true, true>(isa, args);
-      else
-        update_column<true, false>(isa, args);
-    } else {
-      if (m_noisy)
-        update_column<false, true>(isa, args);
-      else
-        update_column<false, false>(isa, args);
-    }
+  if (etd2 && !m_have_prev) q_first.resize(std::size_t(m_set.grid.ny));
+  StepState st{this, etd2, etd2 && m_have_prev, q_first.data()};
+  // N = DFT(-psi^3): the cube on each real row inside SlabFft::round_trip. When the local spectrum does
+  // not fit in cache (fuse_bytes, 256 KiB as the row pass), each column of N goes straight into that column's
+  // update while it is in cache (round_trip with a column op), so N never goes through memory except
+  // for etd2's next step: 1024^2 on 1 rank 7% faster; at 42^2 the whole step is in cache and storing N
+  // then updating is 1% faster (2026-12-24, docs/benchmarks.md). The same operations either way, so the
+  // same bits.
+  struct Cube {
+    Isa isa;
+    double inv_n;
+  } cube{m_set.isa, 1.0 / double(m_set.grid.points())};
+  const SlabFft::RowOp cube_op = [](void* ctx, double* row, int nx) {
+    const Cube& c = *static_cast<const Cube*>(ctx);
+    cube_row(c.isa, row, nx, c.inv_n);
+  };
+  if (m_fft.spec_size() * sizeof(Complex) > m_set.fuse_bytes) {
+    m_fft.round_trip(
+        m_psi.data(), cube_op, &cube,
+        [](void* ctx, int ml, const Complex* nl) {
+          const auto& s = *static_cast<const StepState*>(ctx);
+          s.solver->update(s, ml, nl);
+        },
+        &st);
+  } else {
+    m_fft.round_trip(m_psi.data(), m_nl.data(), cube_op, &cube);
+    for (int ml = 0; ml < m_fft.cols(); ++ml) update(st, ml, m_nl.data() + std::size_t(ml) * m_fft.spec_stride());
   }
   if (etd2) {
     std::swap(m_nl, m_nl_prev);
     m_have_prev = true;
   }
   ++m_step;
+}
+
+void Solver::update(const StepState& st, int ml, const Complex* nl) {
+  const std::size_t stride = m_fft.spec_stride();
+  const int nx = m_set.grid.nx, ny = m_set.grid.ny;
+  const Isa isa = m_set.isa;
+  // The noise is drawn for a chunk of columns at a time (m_xi, at most ~32 KB, so it stays in cache
+  // until the updates read it).
+  const int chunk = int(m_xi.size()) / ny;
+  const int m = m_fft.col_start() + ml;
+  const Complex* xi = m_xi.data() + std::size_t(ml % chunk) * std::size_t(ny);
+  if (m_noisy && ml % chunk == 0) {
+    const int cols = std::min(chunk, m_fft.cols() - ml);
+    if (m_set.noise_generator == NoiseGenerator::philox4x32)
+      draw_columns_noise(m_noise_rng32, std::uint64_t(m_step), nx, ny, m, cols, m_xi.data(), isa);
+    else
+      for (int c = 0; c < cols; ++c)
+        draw_column_noise(m_noise_rng, std::uint64_t(m_step), nx, ny, m + c, m_xi.data() + std::size_t(c) * ny);
+  }
+  const std::size_t base = std::size_t(ml) * stride;
+  Complex* psi = m_psi.data() + base;
+  const Complex* nlp = m_nl_prev.data() + base;
+  const double *e = m_e.data() + base, *qp = m_qp.data() + base, *sd = m_sd.data() + base;
+  const double* q = m_q.data() + base;
+  if (st.q_first) {
+    for (int n = 0; n < ny; ++n) st.q_first[n] = e[n] == 0 ? 0.0 : m_set.dt * phi1(m_rate[base + n] * m_set.dt);
+    q = st.q_first;
+  }
+  if (st.etd2 && nl != m_nl.data() + base)
+    std::memcpy(static_cast<void*>(m_nl.data() + base), nl, sizeof(Complex) * std::size_t(ny));
+  const ColumnArgs args{ny, psi, nl, nlp, xi, e, q, qp, sd};
+  if (st.use_prev) {
+    if (m_noisy)
+      update_column<true, true>(isa, args);
+    else
+      update_column<true, false>(isa, args);
+  } else {
+    if (m_noisy)
+      update_column<false, true>(isa, args);
+    else
+      update_column<false, false>(isa, args);
+  }
 }
 
 void Solver::to_real_space() {

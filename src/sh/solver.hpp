@@ -33,6 +33,9 @@ struct SolverSettings {
   std::uint64_t seed = 1;
   NoiseGenerator noise_generator = NoiseGenerator::philox4x32;  // word source of the noise (sh/noise.hpp)
   Isa isa = best_isa();  // SIMD kernels of the noise and the update (all give the same bits; tests set it)
+  // Above this local spectrum size (bytes) the update is fused with the forward transform (Solver::step;
+  // the same bits either way; tests set 0 or SIZE_MAX to compare the two).
+  std::size_t fuse_bytes = std::size_t(256) << 10;
 };
 
 class Solver {
@@ -79,7 +82,14 @@ class Solver {
   }
 
  private:
-  void nonlinear(Complex* out);  // out = DFT(-psi^3) of the current state (uses fft().real())
+  // One step's settings for the column updates; q_first: etd2's first-step coefficients (scratch).
+  struct StepState {
+    Solver* solver;
+    bool etd2, use_prev;
+    double* q_first;
+  };
+  // psi <- e psi + q N (+ q' N_prev) (+ sd xi) on local column ml, given that column of N = DFT(-psi^3).
+  void update(const StepState& st, int ml, const Complex* nl);
 
   SolverSettings m_set;
   SlabFft m_fft;

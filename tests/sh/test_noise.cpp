@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <vector>
@@ -311,7 +312,8 @@ TEST(ShNoise, BlockKernelsEqualTheScalarReferenceBitForBit) {
   // normals of the one-counter scalar reference: block starts and lengths that are and are not
   // multiples of the SIMD widths (8, 16), a block crossing 2^32 in the low counter word (handled by
   // the generic path), a high counter word != 0, and 10^5 counters so that thousands of words take
-  // the rejection path (also through the AVX-512 kernel's deferred list, flushed every 1024 entries).
+  // the rejection path (also through the AVX-512 kernel's deferred list, flushed every 8 iterations
+  // that have a failed word).
   const core::Philox4x32 rng(21, core::Stream::sh_noise);
   struct Block {
     std::uint64_t b0;
@@ -420,6 +422,38 @@ TEST(ShNoise, SolverGivesTheSameBitsWithEveryKernel) {
       bad.isa = isa;
       EXPECT_THROW(sh::Solver(MPI_COMM_WORLD, bad), core::Error);
     }
+}
+
+TEST(ShNoise, FusedUpdateGivesTheSameBits) {
+  // The update fused into the forward transform (each column of N updated while in cache; the default
+  // above 256 KiB of local spectrum) against N stored first: every scheme (etd2's stored N_prev across
+  // steps, its etd1 first step), both generators, an odd column count (the last block of 8 partial).
+  struct Case {
+    sh::Scheme scheme;
+    sh::NoiseGenerator gen;
+    sh::Grid grid;
+  };
+  const Case cases[] = {{Scheme::etd1, sh::NoiseGenerator::philox4x32, shtest::two_wavelengths()},
+                        {Scheme::etd2, sh::NoiseGenerator::philox4x32, shtest::two_wavelengths()},
+                        {Scheme::semi_implicit, sh::NoiseGenerator::philox4x32, shtest::grid(24, 16, 8.0, 6.0)},
+                        {Scheme::etd2, sh::NoiseGenerator::philox4x64, shtest::grid(14, 20, 5.0, 7.0)}};
+  for (const Case& c : cases) {
+    auto set = shtest::settings(c.grid, 0.15, 1.2e-2, 0.5, c.scheme, 9);
+    set.noise_generator = c.gen;
+    std::vector<Complex> got[2];
+    for (int fused = 0; fused < 2; ++fused) {
+      set.fuse_bytes = fused ? 0 : SIZE_MAX;
+      sh::Solver s(MPI_COMM_WORLD, set);
+      s.set_random(0.1);
+      s.run(40);
+      got[fused].assign(s.spectrum(), s.spectrum() + std::size_t(s.fft().cols()) * s.fft().spec_stride());
+    }
+    double norm = 0;
+    for (const Complex& z : got[0]) norm += std::norm(z);
+    EXPECT_GT(norm, 0.0);
+    EXPECT_EQ(std::memcmp(got[0].data(), got[1].data(), sizeof(Complex) * got[0].size()), 0)
+        << sh::scheme_name(c.scheme) << " " << sh::noise_generator_name(c.gen);
+  }
 }
 
 TEST(ShNoise, Philox4x32NormalsAreStandardNormal) {

@@ -2,6 +2,7 @@
 // de-aliasing).
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
@@ -28,6 +29,7 @@ TEST(ShRanks, OneRankEqualsAllRanksBitForBit) {
     bool dealias;
     sh::Grid grid;
     sh::NoiseGenerator gen = sh::NoiseGenerator::philox4x32;
+    bool fused = false;  // the ranks' run with the update fused into the forward transform (1 rank: not)
   };
   const Case cases[] = {{sh::Scheme::etd1, false, shtest::two_wavelengths()},
                         {sh::Scheme::etd2, false, shtest::two_wavelengths()},
@@ -36,22 +38,28 @@ TEST(ShRanks, OneRankEqualsAllRanksBitForBit) {
                         // uneven blocks: 13 kx columns and 18 rows on 2 ranks
                         {sh::Scheme::etd1, false, shtest::grid(24, 18, 8.0, 6.0)},
                         // the original generator (-sh_noise_generator philox4x64)
-                        {sh::Scheme::etd1, false, shtest::two_wavelengths(), sh::NoiseGenerator::philox4x64}};
+                        {sh::Scheme::etd1, false, shtest::two_wavelengths(), sh::NoiseGenerator::philox4x64},
+                        // the fused update (the default above 256 KiB of local spectrum) on the ranks'
+                        // transpose path against the stored-N path on one rank
+                        {sh::Scheme::etd1, false, shtest::grid(24, 18, 8.0, 6.0), sh::NoiseGenerator::philox4x32, true},
+                        {sh::Scheme::etd2, false, shtest::two_wavelengths(), sh::NoiseGenerator::philox4x32, true}};
   for (const Case& c : cases) {
     auto set = shtest::settings(c.grid, 0.15, 1.2e-2, 0.5, c.scheme, 9);
     set.dealias = c.dealias;
     set.noise_generator = c.gen;
+    set.fuse_bytes = c.fused ? 0 : SIZE_MAX;
     const auto all = run(MPI_COMM_WORLD, set, 80);
     bool same = true;
     if (testsupport::rank() == 0) {
+      set.fuse_bytes = SIZE_MAX;
       const auto one = run(self, set, 80);
       same = one.size() == all.size() && std::memcmp(one.data(), all.data(), sizeof(double) * one.size()) == 0;
       double norm = 0;
       for (double v : one) norm += v * v;
       EXPECT_GT(norm, 0.0);
     }
-    EXPECT_TRUE(testsupport::all_ranks(same))
-        << sh::scheme_name(c.scheme) << (c.dealias ? " dealiased" : "") << " " << sh::noise_generator_name(c.gen);
+    EXPECT_TRUE(testsupport::all_ranks(same)) << sh::scheme_name(c.scheme) << (c.dealias ? " dealiased" : "") << " "
+                                              << sh::noise_generator_name(c.gen) << (c.fused ? " fused" : "");
   }
   MPI_Comm_free(&self);
 }
