@@ -6,6 +6,7 @@ add_library(shaker_continuum
   observables.cpp
   options.cpp
   positivity.cpp
+  restitution_law.cpp
   rhs.cpp
   ring_buffer.cpp
   rhs_reference.cpp

@@ -30,6 +30,10 @@ const core::ParamTable& options_table() {
         .real("nu_transport", 1.0, "1",
               "mu, lambda, kappa take G at min(nu, nu_transport) (dense-transport sensitivity study; 1: off)",
               Range::left_open(0.1, 1))
+        .choice("restitution_law", "constant", {"constant", "bizon_thermal"},
+                "restitution in p and the cooling: constant (-restitution, the paper's model) or bizon_thermal (the "
+                "MD's law e(v) = 1 - (1 - e0) v^{3/4} below sqrt(g sigma) averaged over the collisions at each "
+                "cell's T; an extension, on the reference RHS kernel, ~3x slower)")
         .choice("bc_tangential", "free_slip", {"free_slip", "no_slip"}, "tangential velocity at plate and ceiling")
         .choice("bc_plate", "adiabatic", {"adiabatic", "inelastic", "thermal"},
                 "energy condition at the plate: zero heat flux, inelastic-wall loss, or fixed temperature")
@@ -186,6 +190,12 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   s.cells = {r.nx, r.ny, r.nz};
   ModelParams& m = s.model;
   m.closures.restitution = scene.restitution;
+  m.closures.law =
+      c.text("cont_restitution_law") == "bizon_thermal" ? RestitutionLaw::bizon_thermal : RestitutionLaw::constant;
+  if (m.closures.law != RestitutionLaw::constant && c.boolean("cont_hydrostatic_reconstruction"))
+    throw core::Error(
+        "option -cont_restitution_law = bizon_thermal: not with -cont_hydrostatic_reconstruction (its face "
+        "densities assume the constant law)");
   m.closures.nu_c = c.real("cont_nu_c");
   m.closures.nu_f = c.real("cont_nu_f");
   m.closures.nu_max = c.real("cont_nu_max");

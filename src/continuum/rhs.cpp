@@ -185,8 +185,8 @@ CONT_INLINE void face_run(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f
       const double zl = left<Lim>(uz, LL, L, R), zr = right<Lim>(uz, L, R, RR);
       const double tl = left<Lim>(T, LL, L, R), tr = right<Lim>(T, L, R, RR);
       // Wave speeds from the cells (local Lax-Friedrichs), pressures from the reconstructed states.
-      FaceState sl = face_state(nl, xl, yl, zl, tl, cl, cs[L]);
-      FaceState sr = face_state(nr, xr, yr, zr, tr, cl, cs[R]);
+      FaceState sl = face_state<false>(nl, xl, yl, zl, tl, cl, cs[L]);
+      FaceState sr = face_state<false>(nr, xr, yr, zr, tr, cl, cs[R]);
       if constexpr (WB) {  // the reference's well-balanced z faces, the same operations in the same order
         auto sl_fn = [](double x, double y) { return slope<Lim>(x, y); };
         const double pl = hydrostatic_face_pressure<1>(p[L], n[L], p[R], n[R], p[LL], n[LL], gdz, sl_fn);
@@ -264,7 +264,7 @@ CONT_INLINE void prim_run(const PrimArgs& a, std::ptrdiff_t begin, std::ptrdiff_
     for (std::ptrdiff_t t = 0; t < len; ++t) {
       const double U[ndof] = {V[0][t], V[1][t], V[2][t], V[3][t], V[4][t]};
       const Primitive w = to_primitive(U, m);
-      Coefficients k = NeedC ? cl.evaluate_with_sound_speed(w.n, w.T) : cl.evaluate(w.n, w.T);
+      Coefficients k = NeedC ? cl.evaluate_with_sound_speed_as<false>(w.n, w.T) : cl.evaluate_as<false>(w.n, w.T);
       cap_diffusivities(k, w.n, m);
       n[t] = w.n;
       ux[t] = w.ux;
@@ -527,6 +527,9 @@ void RhsKernel::set_variant(RhsVariant v) {
   if (!rhs_variant_supported(v))
     throw std::invalid_argument(std::string("RHS kernel variant not supported by this processor: ") +
                                 rhs_variant_name(v));
+  // The temperature-dependent restitution law (an extension, kernels/closures.hpp) runs on the
+  // reference kernel only: the vectorised ones are the constant law's.
+  if (m_closures.thermal()) v = RhsVariant::reference;
   m_variant = v;
 }
 

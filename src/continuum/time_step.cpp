@@ -49,6 +49,7 @@ struct RateArgs {
   double inv[3], inv2;
 };
 
+template <bool LawAware = false>
 [[gnu::always_inline]] inline Rates rates_body(const RateArgs& a) {
   // Local copies: their members are then loop invariants the vectoriser can keep in registers (loads
   // through the pointers might alias the chunk arrays).
@@ -74,7 +75,8 @@ struct RateArgs {
     for (std::ptrdiff_t t = 0; t < len; ++t) {
       const double U[ndof] = {v0[t], v1[t], v2[t], v3[t], v4[t]};
       const Primitive w = to_primitive(U, m);
-      Coefficients k = cl.evaluate_with_sound_speed(w.n, w.T);
+      Coefficients k =
+          LawAware ? cl.evaluate_with_sound_speed(w.n, w.T) : cl.evaluate_with_sound_speed_as<false>(w.n, w.T);
       cap_diffusivities(k, w.n, m);
       const double cs = std::sqrt(k.c2);
       pa[t] = (std::fabs(w.ux) + cs) * inv0 + (std::fabs(w.uy) + cs) * inv1 + (std::fabs(w.uz) + cs) * inv2d;
@@ -115,6 +117,8 @@ Rates local_rates(const Box& b, const double* u, const ModelParams& m, const Clo
     a.inv[d] = b.active(d) ? 1.0 / m.spacing[d] : 0.0;
     a.inv2 += a.inv[d] * a.inv[d];
   }
+  // The temperature-dependent restitution law (an extension): the scalar loop with the law.
+  if (cl.thermal()) return rates_body<true>(a);
   // The widest clone the processor runs (all give the same bits).
   static const auto fn = __builtin_cpu_supports("avx512f") ? &rates_avx512
                          : __builtin_cpu_supports("avx2")  ? &rates_avx2

@@ -3,6 +3,7 @@
 // and the sound speed against a numerical derivative of the equation of state.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "continuum/kernels/closures.hpp"
@@ -201,4 +202,101 @@ TEST(Closures, WallDissipation) {
   EXPECT_EQ(c.wall_dissipation(0.5, 2.0, 1.0), 0.0);
   const double n = 0.5, T = 2.0, nu = pi * n / 6;
   EXPECT_NEAR(c.wall_dissipation(n, T, 0.7), 0.51 * n * c.g0(nu) * std::pow(T, 1.5) / std::sqrt(2 * pi), 1e-14);
+}
+
+// ---- The thermal Bizon restitution law (RestitutionLaw::bizon_thermal) ----
+
+TEST(Closures, RegularizedGammaPAgainstClosedForms) {
+  // P(1, x) = 1 - e^-x, P(1/2, x) = erf(sqrt x), P(2, x) = 1 - (1 + x) e^-x: both branches (series below
+  // x = a + 1, continued fraction above). The series and fraction are summed to 1e-16 relative; 1e-13
+  // leaves room for the exp/log of the prefactor.
+  for (double x : {1e-3, 0.1, 0.9, 1.4, 3.0, 10.0, 30.0, 200.0}) {
+    EXPECT_NEAR(continuum::regularized_gamma_p(1.0, x), 1.0 - std::exp(-x), 1e-13) << x;
+    EXPECT_NEAR(continuum::regularized_gamma_p(0.5, x), std::erf(std::sqrt(x)), 1e-13) << x;
+    EXPECT_NEAR(continuum::regularized_gamma_p(2.0, x), 1.0 - (1.0 + x) * std::exp(-x), 1e-13) << x;
+  }
+  EXPECT_EQ(continuum::regularized_gamma_p(1.5, 0.0), 0.0);
+}
+
+namespace {
+// The defining averages by composite Simpson quadrature in v (independent of the incomplete-gamma
+// closed forms): weight v^p exp(-v^2/4T), the law's kink at v = 1 on a node.
+double bizon_average(double e0, double T, int p, bool cooling) {
+  auto e = [&](double v) { return v < 1 ? 1.0 - (1.0 - e0) * std::pow(v, 0.75) : e0; };
+  auto f = [&](double v) {
+    const double w = std::pow(v, p) * std::exp(-v * v / (4 * T));
+    return cooling ? (1 - e(v) * e(v)) * w : (1 + e(v)) * w;
+  };
+  auto weight = [&](double v) { return std::pow(v, p) * std::exp(-v * v / (4 * T)); };
+  const double vmax = 1.0 + 40.0 * std::sqrt(T);  // exp(-400) beyond
+  auto simpson = [&](auto g, double a, double b) {
+    const int m = 20000;
+    const double h = (b - a) / m;
+    double s = g(a) + g(b);
+    for (int i = 1; i < m; ++i) s += (i % 2 ? 4.0 : 2.0) * g(a + i * h);
+    return s * h / 3;
+  };
+  const double top = std::max(vmax, 1.0 + 1e-9);
+  return (simpson(f, 0.0, 1.0) + simpson(f, 1.0, top)) / (simpson(weight, 0.0, 1.0) + simpson(weight, 1.0, top));
+}
+}  // namespace
+
+TEST(Closures, ThermalRestitutionAveragesAgainstQuadrature) {
+  // The closed forms in incomplete gamma functions against direct quadrature of their definitions, and
+  // the closures' tabulated values (linear in u = (4T)^{1/8} on 4096 intervals: error h^2/8 max|f''|,
+  // measured < 1e-7) against the closed forms, from the cold layer (T = 1e-4) to the hot gas (T = 30).
+  // Simpson with 2 x 20000 intervals: the v^{3/4} cusp at v = 0 limits it to ~1e-9 here.
+  const double e0 = 0.7;
+  continuum::ClosureParams cp;
+  cp.law = continuum::RestitutionLaw::bizon_thermal;
+  const Closures th(cp), con{continuum::ClosureParams{}};
+  for (double T : {1e-4, 1e-3, 0.01, 0.05, 0.25, 1.0, 4.0, 30.0}) {
+    const double ope = continuum::ThermalRestitution::mean_one_plus_e(e0, T);
+    const double ome2 = continuum::ThermalRestitution::mean_one_minus_e2(e0, T);
+    EXPECT_NEAR(ope, bizon_average(e0, T, 2, false), 1e-8) << T;
+    EXPECT_NEAR(ome2, bizon_average(e0, T, 3, true), 1e-8) << T;
+    // p = nT(1 + 2<1+e>G) and gamma = (12/sqrt(pi)) <1-e^2> n T^{3/2} G through the closures.
+    const double n = 0.6, G = con.G(Closures::solid_fraction(n));
+    EXPECT_NEAR(th.pressure(n, T) / (n * T), 1.0 + 2.0 * ope * G, 1e-7) << T;
+    EXPECT_NEAR(th.cooling(n, T) / ((12.0 / Closures::sqrt_pi) * n * T * std::sqrt(T) * G), ome2, 1e-7) << T;
+    // The law is less dissipative than the constant e0 at every T (e(v) >= e0), the more so the colder.
+    EXPECT_GT(ope, 1.0 + e0);
+    EXPECT_LT(ome2, 1.0 - e0 * e0);
+  }
+  // Limits: cold -> elastic (2, 0); hot -> the constant law (only v > 1 collide: the v < 1 share of the
+  // weight is ~ (4T)^{-3/2} / Gamma(3/2) = 1e-3 at T = 30... so compare at T = 1e4 with the closed form).
+  EXPECT_NEAR(continuum::ThermalRestitution::mean_one_plus_e(e0, 1e-8), 2.0, 1e-3);
+  EXPECT_NEAR(continuum::ThermalRestitution::mean_one_minus_e2(e0, 1e-8), 0.0, 2e-3);
+  EXPECT_NEAR(continuum::ThermalRestitution::mean_one_plus_e(e0, 1e4), 1.0 + e0, 1e-5);
+  EXPECT_NEAR(continuum::ThermalRestitution::mean_one_minus_e2(e0, 1e4), 1.0 - e0 * e0, 1e-5);
+  // Elastic grains: the law is e = 1 at every speed, and the thermal closures are the constant ones.
+  continuum::ClosureParams el = cp;
+  el.restitution = 1.0;
+  const Closures th1(el);
+  continuum::ClosureParams el0;
+  el0.restitution = 1.0;
+  const Closures con1(el0);
+  for (double T : {1e-3, 0.3, 7.0}) {
+    EXPECT_EQ(th1.pressure(0.9, T), con1.pressure(0.9, T));
+    EXPECT_EQ(th1.cooling(0.9, T), 0.0);
+    EXPECT_EQ(th1.evaluate_with_sound_speed(0.9, T).c2, con1.evaluate_with_sound_speed(0.9, T).c2);
+  }
+}
+
+TEST(Closures, ThermalRestitutionSoundSpeedIsTheAdiabaticOne) {
+  // c^2 = (dp/dn)_T + (2/3) T [(dp/dT)_n / n]^2 with p(n, T) = n T (1 + 2<1+e>(T) G): against central
+  // differences of the closures' own pressure (h = 1e-5 relative: truncation ~1e-10, round-off ~1e-11).
+  // The table's derivative is that of its linear pieces (error ~ h_u f'' / 2 in d<1+e>/du, where
+  // h_u = 5e-4), and the differences straddle a node only by chance: 2e-4 relative bounds both.
+  continuum::ClosureParams cp;
+  cp.law = continuum::RestitutionLaw::bizon_thermal;
+  const Closures th(cp);
+  for (double n : {0.1, 0.6, 1.0})
+    for (double T : {3e-3, 0.05, 0.4, 3.0}) {
+      const double hn = 1e-5 * n, hT = 1e-5 * T;
+      const double dpdn = (th.pressure(n + hn, T) - th.pressure(n - hn, T)) / (2 * hn);
+      const double dpdT = (th.pressure(n, T + hT) - th.pressure(n, T - hT)) / (2 * hT);
+      const double want = dpdn + (2.0 / 3.0) * T * (dpdT / n) * (dpdT / n);
+      EXPECT_NEAR(th.evaluate_with_sound_speed(n, T).c2 / want, 1.0, 2e-4) << n << " " << T;
+    }
 }

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
@@ -120,6 +121,60 @@ TEST(Conservation, WallsConserveMassTangentialMomentumAndEnergy) {
   EXPECT_LT(rel(t1.energy, t0.energy, t0.energy), 1e-13);
   // The normal momentum is not conserved: the walls push back.
   EXPECT_GT(std::fabs(t1.momentum[2] - t0.momentum[2]), 1e-6);
+}
+
+// The thermal Bizon law (-cont_restitution_law bizon_thermal): homogeneous cooling follows its own
+// dT/dt = -(2/3) gamma(T) / n, gamma = (12/sqrt(pi)) <1 - e^2>(T) n T^{3/2} G with the closed-form
+// average (integrated here by RK4 in 20000 steps: error ~1e-12), and cools slower than the constant
+// law as T falls (e(v) -> 1 for slow collisions). SSP(9,3) at 400 steps to T ~ T0/4: time error ~1e-8;
+// the table's interpolation error in <1 - e^2> (~1e-7 absolute) gives ~1e-7 in T: 1e-6 bounds both.
+TEST(HomogeneousCooling, ThermalRestitutionFollowsItsOwnCoolingLaw) {
+  const double nu = 0.2, n = 6 * nu / pi, T0 = 0.2;
+  const Closures con(continuum::ClosureParams{});
+  const double G = con.G(nu);
+  const double t_end = 4 / (con.cooling(n, T0) / (1.5 * n * T0));  // 2 t0 of the constant law: T0/9 there
+  auto rate = [&](double T) {
+    return -(2.0 / 3.0) * (12.0 / Closures::sqrt_pi) * continuum::ThermalRestitution::mean_one_minus_e2(0.7, T) * T *
+           std::sqrt(T) * G;
+  };
+  double T = T0;
+  const int m = 20000;
+  const double h = t_end / m;
+  for (int i = 0; i < m; ++i) {
+    const double k1 = rate(T), k2 = rate(T + 0.5 * h * k1), k3 = rate(T + 0.5 * h * k2), k4 = rate(T + h * k3);
+    T += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  const int steps = 400;
+  auto s = fixed_dt(box_settings({3, 3, 3}, {1, 1, 1}, false), t_end / steps, Scheme::ssp3);
+  s.model.closures.law = continuum::RestitutionLaw::bizon_thermal;
+  continuum::Solver solver(PETSC_COMM_SELF, s);
+  set_field(solver, [&](double, double, double) { return Prim{n, 0, 0, 0, T0}; });
+  run_fixed(solver, steps);
+  double got = 0;
+  for_owned(solver, [&](int, int, int, const double* U) { got = continuum::to_primitive(U, s.model).T; });
+  std::printf("  thermal law: T(t) %.10f, ODE %.10f (constant law: %.6f)\n", got, T, T0 / 9);
+  EXPECT_NEAR(got / T, 1.0, 1e-6);
+  EXPECT_GT(got, 1.3 * T0 / 9);  // measurably slower than Haff's law of the constant e0 (1.44x here)
+}
+
+// With e0 = 1 the thermal law is e = 1 at every speed: the run (reference RHS kernel, the law-aware
+// time-step scan) equals the constant law's (vectorised kernel) bit for bit, walls, gravity and a rough
+// state included: the law-aware paths do the constant law's operations.
+TEST(HomogeneousCooling, ThermalRestitutionOfElasticGrainsIsTheConstantLaw) {
+  const std::array<int, 3> cells{6, 5, 12};
+  const std::array<double, 3> dx{1, 1, 0.5};
+  std::vector<double> state[2];
+  for (int law = 0; law < 2; ++law) {
+    auto s = box_settings(cells, dx, true);
+    s.model.closures.restitution = 1.0;
+    s.model.closures.law = law ? continuum::RestitutionLaw::bizon_thermal : continuum::RestitutionLaw::constant;
+    continuum::Solver solver(PETSC_COMM_SELF, s);
+    set_field(solver, rough_field(cells, dx));
+    for (int k = 0; k < 20; ++k) solver.step(1e9, Limit::cycle_end);
+    for_owned(solver, [&](int, int, int, const double* U) { state[law].insert(state[law].end(), U, U + 5); });
+  }
+  ASSERT_EQ(state[0].size(), state[1].size());
+  EXPECT_EQ(std::memcmp(state[0].data(), state[1].data(), sizeof(double) * state[0].size()), 0);
 }
 
 // B2: homogeneous cooling state, T(t) = T0 / (1 + t/t0)^2 with t0 = 2/zeta(T0), zeta = gamma/((3/2) n T)

@@ -25,12 +25,56 @@
 // constant beyond nu_max instead lets the layer compact without bound (nu > 1 was seen at impact).
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <vector>
 
 namespace continuum {
 
+// The particle-particle restitution of the closures. constant: e = -restitution in p and gamma (the
+// paper's continuum model). bizon_thermal: the MD's law e(v) = 1 - (1 - e0) v^{3/4} below v = sqrt(g
+// sigma), e0 above (md/restitution.hpp), averaged at each cell's temperature over the Maxwellian
+// collision kernel: the collisional pressure takes <(1 + e) v^2>/<v^2> for its (1 + e), the cooling
+// <(1 - e^2) v^3>/<v^3> for its (1 - e^2), with the relative normal speed v distributed as
+// exp(-v^2 / 4T) (docs/continuum.md "Restitution law"). An extension for the sensitivity of the onset.
+enum class RestitutionLaw { constant, bizon_thermal };
+
+// The two thermal averages of the Bizon law as functions of T, tabulated (closed forms in regularised
+// incomplete gamma functions, evaluated once) on a uniform grid in u = (4T)^{1/8}, in which both are
+// smooth (they go as u^3 as T -> 0), and interpolated linearly; held at their T = 100 values above
+// (T is clipped at -cont_temperature_max, 50 by default).
+class ThermalRestitution {
+ public:
+  explicit ThermalRestitution(double e0);
+  static constexpr int intervals = 4096;
+  static constexpr double T_top = 100.0;
+  double e0() const { return m_e0; }
+  // (1 + e) and (1 - e^2) averaged at temperature T; d(1 + e)/du (for T d(1 + e)/dT = u/8 d/du).
+  void at(double T, double& one_plus_e, double& one_minus_e2, double& d_one_plus_e_du, double& u) const {
+    u = std::sqrt(std::sqrt(std::sqrt(4.0 * T)));
+    const double s = std::min(u, m_u_top) * m_inv_du;
+    const int i = std::min(int(s), intervals - 1);
+    const double f = s - double(i);
+    const double a0 = m_ope[i], a1 = m_ope[i + 1];
+    one_plus_e = a0 + f * (a1 - a0);
+    one_minus_e2 = m_ome2[i] + f * (m_ome2[i + 1] - m_ome2[i]);
+    d_one_plus_e_du = u < m_u_top ? (a1 - a0) * m_inv_du : 0.0;
+  }
+  // The averages from their closed forms (the table's values; tests).
+  static double mean_one_plus_e(double e0, double T);
+  static double mean_one_minus_e2(double e0, double T);
+
+ private:
+  double m_e0, m_u_top, m_inv_du;
+  std::vector<double> m_ope, m_ome2;
+};
+
+// Regularised lower incomplete gamma function P(a, x) = gamma(a, x) / Gamma(a), a > 0, x >= 0.
+double regularized_gamma_p(double a, double x);
+
 struct ClosureParams {
   double restitution = 0.7;   // e, particle-particle normal restitution
+  RestitutionLaw law = RestitutionLaw::constant;
   double nu_c = 0.64;         // random close packing (pole of g0)
   double nu_f = 0.49;         // freezing fraction (end of Carnahan-Starling)
   double nu_max = 0.63;       // g0 continues along its tangent beyond nu_max
@@ -73,8 +117,16 @@ class Closures {
         p.nu_max < p.nu_f ? (2.5 - p.nu_max) / std::pow(1.0 - p.nu_max, 4) : m_g0_f * (p.nu_c - p.nu_f) / (d * d);
     m_G_transport = G(p.nu_transport);
     m_iG_transport = 1.0 / m_G_transport;
+    if (p.law == RestitutionLaw::bizon_thermal) {
+      m_thermal_owner = std::make_shared<const ThermalRestitution>(e);
+      m_thermal = m_thermal_owner.get();
+    }
   }
   const ClosureParams& params() const { return m_p; }
+  // The restitution law is temperature dependent (bizon_thermal): only the functions without a Law
+  // template argument and those with Law = true apply it; Law = false is the constant law's fast path
+  // (the vectorised kernels, which refuse the thermal law).
+  bool thermal() const { return m_thermal != nullptr; }
 
   static double solid_fraction(double n) { return (pi / 6.0) * n; }
   static double number_density(double nu) { return (6.0 / pi) * nu; }
@@ -105,7 +157,11 @@ class Closures {
   // off by default).
   double G_transport(double nu) const { return G(std::min(nu, m_p.nu_transport)); }
 
-  double pressure(double n, double T) const { return n * T * (1.0 + m_zfac * G(solid_fraction(n))); }
+  template <bool Law>
+  double pressure_as(double n, double T) const {
+    return n * T * (1.0 + zfac<Law>(T) * G(solid_fraction(n)));
+  }
+  double pressure(double n, double T) const { return thermal() ? pressure_as<true>(n, T) : pressure_as<false>(n, T); }
   // One Newton step towards the density with pressure p at temperature T: n - (p(n) - p) / (dp/dn)_T,
   // (dp/dn)_T = T [Z + nu Z'(nu)], Z' = 2(1+e) (g0 + nu g0'); one g0 and one g0' (two divisions).
   double pressure_newton_step(double n, double T, double p) const {
@@ -128,17 +184,14 @@ class Closures {
     return (225.0 * sqrt_pi / 1152.0) * n * std::sqrt(T) *
            (1.0 / g + 24.0 / 5.0 + (16.0 / 25.0) * (9.0 + 32.0 / pi) * g) * m_p.transport_scale;
   }
-  double cooling(double n, double T) const { return m_cool * n * T * std::sqrt(T) * G(solid_fraction(n)); }
-
-  // Compressibility factor Z = p/(nT) and the adiabatic sound speed squared.
-  double compressibility(double n) const { return 1.0 + m_zfac * G(solid_fraction(n)); }
-  double sound_speed2(double n, double T) const {
-    const double nu = solid_fraction(n);
-    const double g = g0(nu);
-    const double z = 1.0 + m_zfac * nu * g;
-    const double dG = g + nu * dg0(nu);  // dG/dnu
-    return T * (z + m_zfac * nu * dG + (2.0 / 3.0) * z * z);
+  double cooling(double n, double T) const {
+    const double cool = thermal() ? cool_factor<true>(T) : m_cool;
+    return cool * n * T * std::sqrt(T) * G(solid_fraction(n));
   }
+
+  // Compressibility factor Z = p/(nT) (constant law) and the adiabatic sound speed squared.
+  double compressibility(double n) const { return 1.0 + m_zfac * G(solid_fraction(n)); }
+  double sound_speed2(double n, double T) const { return evaluate_with_sound_speed(n, T).c2; }
   double sound_speed(double n, double T) const { return std::sqrt(sound_speed2(n, T)); }
 
   // Energy flux into a flat frictionless wall of restitution e_w from the gas next to it
@@ -156,8 +209,25 @@ class Closures {
     c2 = T * (z + m_zfac * nu * (g + nu * dg0(nu)) + (2.0 / 3.0) * z * z);
   }
 
-  // All coefficients and the sound speed at once (one g0 evaluation).
+  // All coefficients and the sound speed at once (one g0 evaluation). With a temperature-dependent
+  // Z = 1 + 2(1 + e(T)) G the adiabatic c^2 = (dp/dn)_T + (2/3) T [(dp/dT)_n / n]^2 takes
+  // (dp/dT)_n / n = Z + 2 T (1 + e)'(T) G.
   Coefficients evaluate_with_sound_speed(double n, double T) const {
+    return thermal() ? evaluate_with_sound_speed_as<true>(n, T) : evaluate_with_sound_speed_as<false>(n, T);
+  }
+  template <bool Law>
+  Coefficients evaluate_with_sound_speed_as(double n, double T) const {
+    if constexpr (Law) {
+      double ope, ome2, dope_du, u;
+      m_thermal->at(T, ope, ome2, dope_du, u);
+      const double zf = 2.0 * ope, T_dzf_dT = 2.0 * dope_du * u * 0.125;
+      Coefficients c = evaluate_impl(n, T, zf, (12.0 / sqrt_pi) * ome2);
+      const double nu = solid_fraction(n);
+      const double g0v = g0(nu), g = nu * g0v;
+      const double z = 1.0 + zf * g, zt = z + T_dzf_dT * g;
+      c.c2 = T * (z + zf * nu * (g0v + nu * dg0(nu)) + (2.0 / 3.0) * zt * zt);
+      return c;
+    }
     const double nu = solid_fraction(n);
     const double g0v = g0(nu);
     const double g = nu * g0v;
@@ -183,6 +253,39 @@ class Closures {
 
   // All transport coefficients at once (the hot path of the RHS).
   Coefficients evaluate(double n, double T) const {
+    return thermal() ? evaluate_as<true>(n, T) : evaluate_as<false>(n, T);
+  }
+  template <bool Law>
+  Coefficients evaluate_as(double n, double T) const {
+    if constexpr (Law) {
+      double ope, ome2, dope_du, u;
+      m_thermal->at(T, ope, ome2, dope_du, u);
+      return evaluate_impl(n, T, 2.0 * ope, (12.0 / sqrt_pi) * ome2);
+    } else {
+      return evaluate_impl(n, T, m_zfac, m_cool);
+    }
+  }
+
+ private:
+  template <bool Law>
+  double zfac(double T) const {
+    if constexpr (Law) {
+      double ope, ome2, d, u;
+      m_thermal->at(T, ope, ome2, d, u);
+      return 2.0 * ope;
+    } else {
+      (void)T;
+      return m_zfac;
+    }
+  }
+  template <bool Law>
+  double cool_factor(double T) const {
+    double ope, ome2, d, u;
+    m_thermal->at(T, ope, ome2, d, u);
+    return (12.0 / sqrt_pi) * ome2;
+  }
+  // The coefficients with the factors zf = 2 (1 + e) and cool = (12/sqrt(pi)) (1 - e^2) given.
+  Coefficients evaluate_impl(double n, double T, double zf, double cool) const {
     const double nu = solid_fraction(n);
     const double g = G(nu);
     const double st = std::sqrt(T);
@@ -191,19 +294,18 @@ class Closures {
     const bool clip = nu > m_p.nu_transport;  // dense-transport study (off by default)
     const double gt = clip ? m_G_transport : g, igt = clip ? m_iG_transport : ig;
     Coefficients c;
-    c.p = n * T * (1.0 + m_zfac * g);
+    c.p = n * T * (1.0 + zf * g);
     c.mu_kinetic = (5.0 * sqrt_pi / 96.0) * nst * igt;
     c.kappa_kinetic = (225.0 * sqrt_pi / 1152.0) * nst * igt;
     c.mu = c.mu_kinetic + (5.0 * sqrt_pi / 96.0) * nst * (16.0 / 5.0 + (64.0 / 25.0) * (1.0 + 12.0 / pi) * gt);
     c.lambda = (8.0 / (3.0 * sqrt_pi)) * nst * gt;
     c.kappa =
         c.kappa_kinetic + (225.0 * sqrt_pi / 1152.0) * nst * (24.0 / 5.0 + (16.0 / 25.0) * (9.0 + 32.0 / pi) * gt);
-    c.gamma = m_cool * nst * T * g;
+    c.gamma = cool * nst * T * g;
     scale_transport(c);
     return c;
   }
 
- private:
   void scale_transport(Coefficients& c) const {
     const double s = m_p.transport_scale;
     c.mu *= s;
@@ -228,6 +330,8 @@ class Closures {
   double m_G_transport = 0, m_iG_transport = 0;  // G(nu_transport) and its inverse
   double m_zfac = 0;                             // 2 (1 + e)
   double m_cool = 0;                             // (12/sqrt(pi)) (1 - e^2)
+  std::shared_ptr<const ThermalRestitution> m_thermal_owner;  // the thermal law's table (bizon_thermal)
+  const ThermalRestitution* m_thermal = nullptr;
 };
 
 }  // namespace continuum
