@@ -53,8 +53,8 @@ double regularized_gamma_p(double a, double x) {
 
 double ThermalRestitution::mean_one_plus_e(double e0, double T) {
   const double w0 = 1.0 - e0, X = 1.0 / (4.0 * T);
-  const double part = std::pow(4.0 * T, 0.375) * std::exp(std::lgamma(1.875) - std::lgamma(1.5)) *
-                      regularized_gamma_p(1.875, X);
+  const double part =
+      std::pow(4.0 * T, 0.375) * std::exp(std::lgamma(1.875) - std::lgamma(1.5)) * regularized_gamma_p(1.875, X);
   return 2.0 - w0 * (part + (1.0 - regularized_gamma_p(1.5, X)));
 }
 
@@ -66,8 +66,11 @@ double ThermalRestitution::mean_one_minus_e2(double e0, double T) {
 }
 
 ThermalRestitution::ThermalRestitution(double e0)
-    : m_e0(e0), m_u_top(std::pow(4.0 * T_top, 0.125)), m_inv_du(intervals / m_u_top),
-      m_ope(intervals + 1), m_ome2(intervals + 1) {
+    : m_e0(e0),
+      m_u_top(std::pow(4.0 * T_top, 0.125)),
+      m_inv_du(intervals / m_u_top),
+      m_ope(intervals + 1),
+      m_ome2(intervals + 1) {
   for (int i = 0; i <= intervals; ++i) {
     const double u = m_u_top * double(i) / intervals;
     const double T = std::pow(u, 8) / 4.0;

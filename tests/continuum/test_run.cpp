@@ -289,7 +289,7 @@ TEST(Run, BadOptionsAreRejectedBeforeAnythingIsWritten) {
   expect_error({{"-cont_active_threshold", "0.5"}}, "-cont_active_threshold");  // the lid's density below the floor
   expect_error({{"-cont_active_margin", "-1"}}, "-cont_active_margin");
   expect_error({{"-cont_step_retries", "-1"}}, "-cont_step_retries");
-  expect_error({{"-cont_step_retries", "2.5"}}, "-cont_step_retries");  // not an integer
+  expect_error({{"-cont_step_retries", "2.5"}}, "-cont_step_retries");          // not an integer
   expect_error({{"-cont_restitution_law", "bizon"}}, "-cont_restitution_law");  // not a choice
   expect_error({{"-cont_restitution_law", "bizon_thermal"}, {"-cont_hydrostatic_reconstruction", "true"}},
                "-cont_restitution_law");  // the hydrostatic faces assume the constant law

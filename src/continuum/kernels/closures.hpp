@@ -73,7 +73,7 @@ class ThermalRestitution {
 double regularized_gamma_p(double a, double x);
 
 struct ClosureParams {
-  double restitution = 0.7;   // e, particle-particle normal restitution
+  double restitution = 0.7;  // e, particle-particle normal restitution
   RestitutionLaw law = RestitutionLaw::constant;
   double nu_c = 0.64;         // random close packing (pole of g0)
   double nu_f = 0.49;         // freezing fraction (end of Carnahan-Starling)
@@ -327,9 +327,9 @@ class Closures {
   double m_torquato = 0;  // g0_f (nu_c - nu_f): Torquato's numerator
   double m_g0_max = 0;    // g0 and its slope at nu_max (the tangent continuation)
   double m_dg0_max = 0;
-  double m_G_transport = 0, m_iG_transport = 0;  // G(nu_transport) and its inverse
-  double m_zfac = 0;                             // 2 (1 + e)
-  double m_cool = 0;                             // (12/sqrt(pi)) (1 - e^2)
+  double m_G_transport = 0, m_iG_transport = 0;               // G(nu_transport) and its inverse
+  double m_zfac = 0;                                          // 2 (1 + e)
+  double m_cool = 0;                                          // (12/sqrt(pi)) (1 - e^2)
   std::shared_ptr<const ThermalRestitution> m_thermal_owner;  // the thermal law's table (bizon_thermal)
   const ThermalRestitution* m_thermal = nullptr;
 };
