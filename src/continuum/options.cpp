@@ -33,7 +33,7 @@ const core::ParamTable& options_table() {
         .choice("restitution_law", "constant", {"constant", "bizon_thermal"},
                 "restitution in p and the cooling: constant (-restitution, the paper's model) or bizon_thermal (the "
                 "MD's law e(v) = 1 - (1 - e0) v^{3/4} below sqrt(g sigma) averaged over the collisions at each "
-                "cell's T; an extension, on the reference RHS kernel, ~5x slower)")
+                "cell's T; an extension, ~1.6x the cost per step)")
         .choice("bc_tangential", "free_slip", {"free_slip", "no_slip"}, "tangential velocity at plate and ceiling")
         .choice("bc_plate", "adiabatic", {"adiabatic", "inelastic", "thermal"},
                 "energy condition at the plate: zero heat flux, inelastic-wall loss, or fixed temperature")

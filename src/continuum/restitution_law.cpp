@@ -77,6 +77,8 @@ ThermalRestitution::ThermalRestitution(double e0)
     m_ope[i] = i == 0 ? 2.0 : mean_one_plus_e(e0, T);
     m_ome2[i] = i == 0 ? 0.0 : mean_one_minus_e2(e0, T);
   }
+  m_ope_p = m_ope.data();
+  m_ome2_p = m_ome2.data();
 }
 
 }  // namespace continuum

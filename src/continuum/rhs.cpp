@@ -82,7 +82,7 @@ struct FaceArgs {
 
 // Face fluxes of direction D for the faces whose upper cell has index R0 + t, t < len, in the work
 // window (the ghosted layout, offset to the window's first plane), written at slab-relative index f0 + t.
-template <int D, Inviscid I, Limiter Lim, bool Wall, bool WB>
+template <int D, Inviscid I, Limiter Lim, bool Wall, bool WB, bool Law>
 CONT_INLINE void face_run(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f0, std::ptrdiff_t len) {
   constexpr int E1 = (D + 1) % 3, E2 = (D + 2) % 3;
   const double* __restrict n = a.w.n;
@@ -185,8 +185,8 @@ CONT_INLINE void face_run(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f
       const double zl = left<Lim>(uz, LL, L, R), zr = right<Lim>(uz, L, R, RR);
       const double tl = left<Lim>(T, LL, L, R), tr = right<Lim>(T, L, R, RR);
       // Wave speeds from the cells (local Lax-Friedrichs), pressures from the reconstructed states.
-      FaceState sl = face_state<false>(nl, xl, yl, zl, tl, cl, cs[L]);
-      FaceState sr = face_state<false>(nr, xr, yr, zr, tr, cl, cs[R]);
+      FaceState sl = face_state<Law>(nl, xl, yl, zl, tl, cl, cs[L]);
+      FaceState sr = face_state<Law>(nr, xr, yr, zr, tr, cl, cs[R]);
       if constexpr (WB) {  // the reference's well-balanced z faces, the same operations in the same order
         auto sl_fn = [](double x, double y) { return slope<Lim>(x, y); };
         const double pl = hydrostatic_face_pressure<1>(p[L], n[L], p[R], n[R], p[LL], n[LL], gdz, sl_fn);
@@ -233,7 +233,7 @@ struct PrimArgs {
   const Closures* cl;
 };
 
-template <bool NeedC>
+template <bool NeedC, bool Law>
 CONT_INLINE void prim_run(const PrimArgs& a, std::ptrdiff_t begin, std::ptrdiff_t count) {
   // Local copies: their members are then loop invariants the vectoriser can keep in registers.
   const ModelParams m = *a.model;
@@ -264,7 +264,7 @@ CONT_INLINE void prim_run(const PrimArgs& a, std::ptrdiff_t begin, std::ptrdiff_
     for (std::ptrdiff_t t = 0; t < len; ++t) {
       const double U[ndof] = {V[0][t], V[1][t], V[2][t], V[3][t], V[4][t]};
       const Primitive w = to_primitive(U, m);
-      Coefficients k = NeedC ? cl.evaluate_with_sound_speed_as<false>(w.n, w.T) : cl.evaluate_as<false>(w.n, w.T);
+      Coefficients k = NeedC ? cl.evaluate_with_sound_speed_as<Law>(w.n, w.T) : cl.evaluate_as<Law>(w.n, w.T);
       cap_diffusivities(k, w.n, m);
       n[t] = w.n;
       ux[t] = w.ux;
@@ -369,13 +369,13 @@ using SumFn = void (*)(const SumArgs&, std::ptrdiff_t, std::ptrdiff_t, std::ptrd
 
 // The three clones of every loop: baseline ISA, AVX2, AVX-512.
 #define CONT_CLONES(SUFFIX, TARGET)                                                                         \
-  template <int D, Inviscid I, Limiter Lim, bool Wall, bool WB>                                             \
+  template <int D, Inviscid I, Limiter Lim, bool Wall, bool WB, bool Law>                                   \
   TARGET void faces_##SUFFIX(const FaceArgs& a, std::ptrdiff_t R0, std::ptrdiff_t f0, std::ptrdiff_t len) { \
-    face_run<D, I, Lim, Wall, WB>(a, R0, f0, len);                                                          \
+    face_run<D, I, Lim, Wall, WB, Law>(a, R0, f0, len);                                                     \
   }                                                                                                         \
-  template <bool NeedC>                                                                                     \
+  template <bool NeedC, bool Law>                                                                           \
   TARGET void prims_##SUFFIX(const PrimArgs& a, std::ptrdiff_t begin, std::ptrdiff_t count) {               \
-    prim_run<NeedC>(a, begin, count);                                                                       \
+    prim_run<NeedC, Law>(a, begin, count);                                                                  \
   }                                                                                                         \
   template <bool AX, bool AY, bool Cool, bool FaceWork>                                                     \
   TARGET void sums_##SUFFIX(const SumArgs& a, std::ptrdiff_t g0, std::ptrdiff_t f0, std::ptrdiff_t len) {   \
@@ -386,15 +386,15 @@ CONT_CLONES(portable, )
 CONT_CLONES(avx2, __attribute__((target("avx2"))))
 CONT_CLONES(avx512, __attribute__((target("avx512f"))))
 
-template <int D, Inviscid I, Limiter Lim, bool Wall, bool WB = false>
+template <int D, Inviscid I, Limiter Lim, bool Wall, bool WB = false, bool Law = false>
 FaceFn pick_face(RhsVariant v) {
   switch (v) {
     case RhsVariant::avx2:
-      return &faces_avx2<D, I, Lim, Wall, WB>;
+      return &faces_avx2<D, I, Lim, Wall, WB, Law>;
     case RhsVariant::avx512:
-      return &faces_avx512<D, I, Lim, Wall, WB>;
+      return &faces_avx512<D, I, Lim, Wall, WB, Law>;
     default:
-      return &faces_portable<D, I, Lim, Wall, WB>;
+      return &faces_portable<D, I, Lim, Wall, WB, Law>;
   }
 }
 
@@ -414,8 +414,27 @@ FaceFn pick_hydrostatic_face(RhsVariant v, Limiter lim) {
   return pick_face<2, Inviscid::muscl, Limiter::mc, Wall, true>(v);
 }
 
+// The temperature-dependent restitution law (-cont_restitution_law bizon_thermal) changes only the
+// MUSCL faces (their pressures are the reconstructed states'; the central and Rusanov faces take the
+// cells' p, computed with the law by the primitives): one instance per limiter.
 template <int D, bool Wall>
-FaceFn pick_face(RhsVariant v, Inviscid I, Limiter lim) {
+FaceFn pick_law_face(RhsVariant v, Limiter lim) {
+  switch (lim) {
+    case Limiter::minmod:
+      return pick_face<D, Inviscid::muscl, Limiter::minmod, Wall, false, true>(v);
+    case Limiter::van_leer:
+      return pick_face<D, Inviscid::muscl, Limiter::van_leer, Wall, false, true>(v);
+    case Limiter::none:
+      return pick_face<D, Inviscid::muscl, Limiter::none, Wall, false, true>(v);
+    case Limiter::mc:
+      break;
+  }
+  return pick_face<D, Inviscid::muscl, Limiter::mc, Wall, false, true>(v);
+}
+
+template <int D, bool Wall>
+FaceFn pick_face(RhsVariant v, Inviscid I, Limiter lim, bool law) {
+  if (law && I == Inviscid::muscl) return pick_law_face<D, Wall>(v, lim);
   switch (I) {
     case Inviscid::central:
       return pick_face<D, Inviscid::central, Limiter::mc, Wall>(v);
@@ -441,23 +460,28 @@ FaceFn pick_face(RhsVariant v, Inviscid I, Limiter lim) {
   return pick_face<D, Inviscid::muscl, Limiter::mc, Wall>(v);
 }
 
-FaceFn pick_face(RhsVariant v, int D, bool wall, Inviscid I, Limiter lim, bool hydrostatic) {
-  if (D == 2 && hydrostatic && I == Inviscid::muscl)
+FaceFn pick_face(RhsVariant v, int D, bool wall, Inviscid I, Limiter lim, bool hydrostatic, bool law) {
+  if (D == 2 && hydrostatic && I == Inviscid::muscl)  // (not with the law: options.cpp refuses it)
     return wall ? pick_hydrostatic_face<true>(v, lim) : pick_hydrostatic_face<false>(v, lim);
-  if (D == 0) return pick_face<0, false>(v, I, lim);
-  if (D == 1) return pick_face<1, false>(v, I, lim);
-  return wall ? pick_face<2, true>(v, I, lim) : pick_face<2, false>(v, I, lim);
+  if (D == 0) return pick_face<0, false>(v, I, lim, law);
+  if (D == 1) return pick_face<1, false>(v, I, lim, law);
+  return wall ? pick_face<2, true>(v, I, lim, law) : pick_face<2, false>(v, I, lim, law);
 }
 
+template <bool Law>
 PrimFn pick_prim(RhsVariant v, bool need_c) {
   switch (v) {
     case RhsVariant::avx2:
-      return need_c ? &prims_avx2<true> : &prims_avx2<false>;
+      return need_c ? &prims_avx2<true, Law> : &prims_avx2<false, Law>;
     case RhsVariant::avx512:
-      return need_c ? &prims_avx512<true> : &prims_avx512<false>;
+      return need_c ? &prims_avx512<true, Law> : &prims_avx512<false, Law>;
     default:
-      return need_c ? &prims_portable<true> : &prims_portable<false>;
+      return need_c ? &prims_portable<true, Law> : &prims_portable<false, Law>;
   }
+}
+
+PrimFn pick_prim(RhsVariant v, bool need_c, bool law) {
+  return law ? pick_prim<true>(v, need_c) : pick_prim<false>(v, need_c);
 }
 
 template <bool AX, bool AY, bool Cool, bool FaceWork>
@@ -527,9 +551,6 @@ void RhsKernel::set_variant(RhsVariant v) {
   if (!rhs_variant_supported(v))
     throw std::invalid_argument(std::string("RHS kernel variant not supported by this processor: ") +
                                 rhs_variant_name(v));
-  // The temperature-dependent restitution law (an extension, kernels/closures.hpp) runs on the
-  // reference kernel only: the vectorised ones are the constant law's.
-  if (m_closures.thermal()) v = RhsVariant::reference;
   m_variant = v;
 }
 
@@ -565,7 +586,7 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs,
   for (int a = 0; a < nwork; ++a) m_work[a].reserve(wcells + stagger(a));
   bool mirrored = true;
   for (int a = 0; a < nwork; ++a) mirrored = mirrored && m_work[a].mirrored();
-  const PrimFn prim = pick_prim(m_variant, need_c);
+  const PrimFn prim = pick_prim(m_variant, need_c, m_closures.thermal());
   const int gz0 = b.ghost_start[2], gz1 = b.ghost_start[2] + b.ghost_size[2] - 1;  // ghosted planes
   int win_lo = gz0, win_hi = gz0 - 1;
   double* win[kSlots] = {};  // each work array's window start
@@ -633,8 +654,8 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs,
             ? (a.k2 > 0 ? Inviscid::central_shock : (a.eps4 > 0 ? Inviscid::central_dissipation : Inviscid::central))
             : (scheme == FluxScheme::rusanov ? Inviscid::rusanov : Inviscid::muscl);
     const bool hydrostatic = D == 2 && m_model.hydrostatic_reconstruction;
-    face[D] = pick_face(m_variant, D, false, inv, m_model.limiter, hydrostatic);
-    if (D == 2) wall_face = pick_face(m_variant, 2, true, inv, m_model.limiter, hydrostatic);
+    face[D] = pick_face(m_variant, D, false, inv, m_model.limiter, hydrostatic, m_closures.thermal());
+    if (D == 2) wall_face = pick_face(m_variant, 2, true, inv, m_model.limiter, hydrostatic, m_closures.thermal());
     if (D == 2) a.gdz = g_eff * m_model.spacing[2];
   }
   // The inelastic walls' planes use their own instance: the wall loss replaces the heat flux.

@@ -168,8 +168,13 @@ void ReferenceRhsKernel::face_fluxes(const Box& b, double g_eff) {
             recon(m_uz, zl, zr);
             recon(m_T, tl, tr);
             // Wave speeds from the cells (local Lax-Friedrichs), pressures from the reconstructed states.
-            sl = face_state<true>(nl, xl, yl, zl, tl, m_closures, m_c[L]);
-            sr = face_state<true>(nr, xr, yr, zr, tr, m_closures, m_c[R]);
+            if (m_closures.thermal()) {
+              sl = face_state<true>(nl, xl, yl, zl, tl, m_closures, m_c[L]);
+              sr = face_state<true>(nr, xr, yr, zr, tr, m_closures, m_c[R]);
+            } else {
+              sl = face_state<false>(nl, xl, yl, zl, tl, m_closures, m_c[L]);
+              sr = face_state<false>(nr, xr, yr, zr, tr, m_closures, m_c[R]);
+            }
             if (D == 2 && m_model.hydrostatic_reconstruction) {
               // Well-balanced z faces (flux.hpp): hydrostatic face pressures and the densities that have
               // them; at a wall the ghost side takes the inside's.

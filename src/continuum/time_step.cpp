@@ -49,7 +49,7 @@ struct RateArgs {
   double inv[3], inv2;
 };
 
-template <bool LawAware = false>
+template <bool Law>
 [[gnu::always_inline]] inline Rates rates_body(const RateArgs& a) {
   // Local copies: their members are then loop invariants the vectoriser can keep in registers (loads
   // through the pointers might alias the chunk arrays).
@@ -75,8 +75,7 @@ template <bool LawAware = false>
     for (std::ptrdiff_t t = 0; t < len; ++t) {
       const double U[ndof] = {v0[t], v1[t], v2[t], v3[t], v4[t]};
       const Primitive w = to_primitive(U, m);
-      Coefficients k =
-          LawAware ? cl.evaluate_with_sound_speed(w.n, w.T) : cl.evaluate_with_sound_speed_as<false>(w.n, w.T);
+      Coefficients k = cl.evaluate_with_sound_speed_as<Law>(w.n, w.T);
       cap_diffusivities(k, w.n, m);
       const double cs = std::sqrt(k.c2);
       pa[t] = (std::fabs(w.ux) + cs) * inv0 + (std::fabs(w.uy) + cs) * inv1 + (std::fabs(w.uz) + cs) * inv2d;
@@ -99,14 +98,17 @@ template <bool LawAware = false>
   return r;
 }
 
+template <bool Law>
 Rates rates_portable(const RateArgs& a) {
-  return rates_body(a);
+  return rates_body<Law>(a);
 }
+template <bool Law>
 __attribute__((target("avx2"))) Rates rates_avx2(const RateArgs& a) {
-  return rates_body(a);
+  return rates_body<Law>(a);
 }
+template <bool Law>
 __attribute__((target("avx512f"))) Rates rates_avx512(const RateArgs& a) {
-  return rates_body(a);
+  return rates_body<Law>(a);
 }
 
 }  // namespace
@@ -117,13 +119,15 @@ Rates local_rates(const Box& b, const double* u, const ModelParams& m, const Clo
     a.inv[d] = b.active(d) ? 1.0 / m.spacing[d] : 0.0;
     a.inv2 += a.inv[d] * a.inv[d];
   }
-  // The temperature-dependent restitution law (an extension): the scalar loop with the law.
-  if (cl.thermal()) return rates_body<true>(a);
-  // The widest clone the processor runs (all give the same bits).
-  static const auto fn = __builtin_cpu_supports("avx512f") ? &rates_avx512
-                         : __builtin_cpu_supports("avx2")  ? &rates_avx2
-                                                           : &rates_portable;
-  return fn(a);
+  // The widest clone the processor runs (all give the same bits), with the temperature-dependent
+  // restitution law or the constant one.
+  static const auto fn = __builtin_cpu_supports("avx512f") ? &rates_avx512<false>
+                         : __builtin_cpu_supports("avx2")  ? &rates_avx2<false>
+                                                           : &rates_portable<false>;
+  static const auto fn_law = __builtin_cpu_supports("avx512f") ? &rates_avx512<true>
+                             : __builtin_cpu_supports("avx2")  ? &rates_avx2<true>
+                                                               : &rates_portable<true>;
+  return cl.thermal() ? fn_law(a) : fn(a);
 }
 
 double TimeStepPolicy::physical_dt(const Rates& r, Limit* which) const {

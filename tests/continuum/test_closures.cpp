@@ -300,3 +300,16 @@ TEST(Closures, ThermalRestitutionSoundSpeedIsTheAdiabaticOne) {
       EXPECT_NEAR(th.evaluate_with_sound_speed(n, T).c2 / want, 1.0, 2e-4) << n << " " << T;
     }
 }
+
+TEST(Closures, ThermalRestitutionAtNonPositiveTemperature) {
+  // An unlimited MUSCL face (-cont_limiter none) can reconstruct T < 0; the law's table index then came
+  // from sqrt of a negative number (NaN -> an index far outside the table: a crash in the kernel test
+  // with the law). T <= 0 and NaN now take the T = 0 values (e = 1: <1+e> = 2, <1-e^2> = 0).
+  continuum::ClosureParams cp;
+  cp.law = continuum::RestitutionLaw::bizon_thermal;
+  const Closures th(cp);
+  const double n = 0.7, G = th.G(Closures::solid_fraction(n));
+  for (double T : {-0.3, -1e-12, 0.0}) EXPECT_EQ(th.pressure(n, T), n * T * (1.0 + 4.0 * G)) << T;
+  EXPECT_EQ(th.evaluate(n, 0.0).gamma, 0.0);              // (below 0, T^{3/2} is NaN with either law)
+  EXPECT_TRUE(std::isnan(th.pressure(n, std::nan(""))));  // NaN stays NaN, but the lookup stays in the table
+}

@@ -176,7 +176,43 @@ TEST(Kernel, FastVariantsEqualReferenceBitForBit) {
     auto s = base({21, 21, 13}, true);  // slabs of 2 planes and a last one of 1
     vs.push_back({"wide box", s});
   }
+  // The temperature-dependent restitution law (-cont_restitution_law bizon_thermal): the law's table
+  // lookups in the primitives and the MUSCL faces, every flux and limiter, walls and the column.
+  for (auto flux : {FluxScheme::central, FluxScheme::rusanov, FluxScheme::muscl, FluxScheme::muscl_z})
+    for (bool walls : {true, false}) {
+      auto s = base({7, 5, 24}, walls);
+      s.model.flux = flux;
+      s.model.closures.law = continuum::RestitutionLaw::bizon_thermal;
+      vs.push_back({"thermal law, flux " + std::to_string(int(flux)) + (walls ? " walls" : " periodic"), s});
+    }
+  for (auto lim : {Limiter::minmod, Limiter::van_leer, Limiter::none}) {
+    auto s = base({6, 6, 20}, true);
+    s.model.flux = FluxScheme::muscl;
+    s.model.limiter = lim;
+    s.model.closures.law = continuum::RestitutionLaw::bizon_thermal;
+    vs.push_back({"thermal law, limiter " + std::to_string(int(lim)), s});
+  }
+  {
+    auto s = base({1, 1, 3000}, true);
+    s.model.closures.law = continuum::RestitutionLaw::bizon_thermal;
+    vs.push_back({"thermal law, long column", s});
+  }
   for (const auto& v : vs) expect_identical(v);
+}
+
+// The law changes the RHS (the check above would pass if it were ignored by every kernel alike).
+TEST(Kernel, ThermalRestitutionLawChangesTheRhs) {
+  auto s = base({7, 5, 24}, true);
+  std::vector<double> r[2];
+  for (int law = 0; law < 2; ++law) {
+    s.model.closures.law = law ? continuum::RestitutionLaw::bizon_thermal : continuum::RestitutionLaw::constant;
+    continuum::Solver solver(PETSC_COMM_SELF, s);
+    rough_state(solver, 11);
+    r[law] = rhs_of(solver, 0.3);
+  }
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < r[0].size(); ++i) differ += r[0][i] != r[1][i];
+  EXPECT_GT(differ, r[0].size() / 2);
 }
 
 // The active height (solver.hpp): under a lid at plane L the RHS of the planes below it is, bit for bit,
@@ -381,8 +417,10 @@ TEST(Kernel, VariantSelection) {
 // The time-step rates (time_step.cpp, vectorised in chunks) against the direct per-cell loop written
 // out here: the same maxima to the bit, including the non-finite check.
 TEST(Kernel, RatesEqualDirectPerCellLoop) {
-  for (bool column : {false, true}) {
+  for (int c = 0; c < 4; ++c) {
+    const bool column = c % 2, law = c >= 2;  // law: the temperature-dependent restitution law
     auto s = base(column ? std::array<int, 3>{1, 1, 700} : std::array<int, 3>{9, 7, 30}, true);
+    if (law) s.model.closures.law = continuum::RestitutionLaw::bizon_thermal;
     continuum::Solver solver(PETSC_COMM_SELF, s);
     rough_state(solver, 5);
     const auto& b = solver.box();

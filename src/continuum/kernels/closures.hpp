@@ -51,13 +51,16 @@ class ThermalRestitution {
   double e0() const { return m_e0; }
   // (1 + e) and (1 - e^2) averaged at temperature T; d(1 + e)/du (for T d(1 + e)/dT = u/8 d/du).
   void at(double T, double& one_plus_e, double& one_minus_e2, double& d_one_plus_e_du, double& u) const {
-    u = std::sqrt(std::sqrt(std::sqrt(4.0 * T)));
+    // T <= 0 or NaN (an unlimited face reconstruction can give one) is taken as T = 0 (e = 1), so that
+    // the index stays in the table.
+    const double t4 = 4.0 * T > 0.0 ? 4.0 * T : 0.0;
+    u = std::sqrt(std::sqrt(std::sqrt(t4)));
     const double s = std::min(u, m_u_top) * m_inv_du;
     const int i = std::min(int(s), intervals - 1);
     const double f = s - double(i);
-    const double a0 = m_ope[i], a1 = m_ope[i + 1];
+    const double a0 = m_ope_p[i], a1 = m_ope_p[i + 1];
     one_plus_e = a0 + f * (a1 - a0);
-    one_minus_e2 = m_ome2[i] + f * (m_ome2[i + 1] - m_ome2[i]);
+    one_minus_e2 = m_ome2_p[i] + f * (m_ome2_p[i + 1] - m_ome2_p[i]);
     d_one_plus_e_du = u < m_u_top ? (a1 - a0) * m_inv_du : 0.0;
   }
   // The averages from their closed forms (the table's values; tests).
@@ -67,6 +70,7 @@ class ThermalRestitution {
  private:
   double m_e0, m_u_top, m_inv_du;
   std::vector<double> m_ope, m_ome2;
+  const double *m_ope_p = nullptr, *m_ome2_p = nullptr;  // their data (plain loads in the vectorised loops)
 };
 
 // Regularised lower incomplete gamma function P(a, x) = gamma(a, x) / Gamma(a), a > 0, x >= 0.

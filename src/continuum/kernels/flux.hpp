@@ -38,9 +38,9 @@ struct FaceState {
 };
 
 // A reconstructed face state with the sound speed c of its cell (the wave-speed estimate of the
-// Rusanov flux; the pressure is that of the reconstructed n, T). LawAware: the closures' restitution
-// law as configured (the reference kernel); else the constant law (the vectorised kernels).
-template <bool LawAware>
+// Rusanov flux; the pressure is that of the reconstructed n, T). Law: the temperature-dependent
+// restitution law (bizon_thermal), else the constant one (Closures::pressure_as).
+template <bool Law>
 [[gnu::always_inline]] inline FaceState face_state(double n, double ux, double uy, double uz, double T,
                                                    const Closures& cl, double c) {
   FaceState s;
@@ -49,7 +49,7 @@ template <bool LawAware>
   s.u[1] = uy;
   s.u[2] = uz;
   s.T = T;
-  s.p = LawAware ? cl.pressure(n, T) : cl.pressure_as<false>(n, T);
+  s.p = cl.pressure_as<Law>(n, T);
   s.E = n * (0.5 * (ux * ux + uy * uy + uz * uz) + 1.5 * T);
   s.c = c;
   return s;
