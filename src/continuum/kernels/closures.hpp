@@ -36,7 +36,8 @@ namespace continuum {
 // sigma), e0 above (md/restitution.hpp), averaged at each cell's temperature over the Maxwellian
 // collision kernel: the collisional pressure takes <(1 + e) v^2>/<v^2> for its (1 + e), the cooling
 // <(1 - e^2) v^3>/<v^3> for its (1 - e^2), with the relative normal speed v distributed as
-// exp(-v^2 / 4T) (docs/continuum.md "Restitution law"). An extension for the sensitivity of the onset.
+// exp(-v^2 / 4T) (docs/continuum.md "Restitution law"). An extension: it brings the laterally uniform
+// layer close to MD's; the onset is insensitive to it.
 enum class RestitutionLaw { constant, bizon_thermal };
 
 // The two thermal averages of the Bizon law as functions of T, tabulated (closed forms in regularised
@@ -127,9 +128,11 @@ class Closures {
     }
   }
   const ClosureParams& params() const { return m_p; }
-  // The restitution law is temperature dependent (bizon_thermal): only the functions without a Law
-  // template argument and those with Law = true apply it; Law = false is the constant law's fast path
-  // (the vectorised kernels, which refuse the thermal law).
+  // The restitution law is temperature dependent (bizon_thermal). The functions without a Law template
+  // argument follow the configured law (a branch per call); the *_as<Law> ones are fixed at compile time
+  // for the vectorised loops, which pick the instance once per call (Law = true needs thermal()).
+  // pressure_newton_step, eos and compressibility are the constant law's only (the hydrostatic faces,
+  // which refuse the thermal law, and tests).
   bool thermal() const { return m_thermal != nullptr; }
 
   static double solid_fraction(double n) { return (pi / 6.0) * n; }
@@ -189,7 +192,7 @@ class Closures {
            (1.0 / g + 24.0 / 5.0 + (16.0 / 25.0) * (9.0 + 32.0 / pi) * g) * m_p.transport_scale;
   }
   double cooling(double n, double T) const {
-    const double cool = thermal() ? cool_factor<true>(T) : m_cool;
+    const double cool = thermal() ? thermal_cool_factor(T) : m_cool;
     return cool * n * T * std::sqrt(T) * G(solid_fraction(n));
   }
 
@@ -282,8 +285,7 @@ class Closures {
       return m_zfac;
     }
   }
-  template <bool Law>
-  double cool_factor(double T) const {
+  double thermal_cool_factor(double T) const {
     double ope, ome2, d, u;
     m_thermal->at(T, ope, ome2, d, u);
     return (12.0 / sqrt_pi) * ome2;
