@@ -225,14 +225,12 @@ class Closures {
   template <bool Law>
   Coefficients evaluate_with_sound_speed_as(double n, double T) const {
     if constexpr (Law) {
-      double ope, ome2, dope_du, u;
-      m_thermal->at(T, ope, ome2, dope_du, u);
-      const double zf = 2.0 * ope, T_dzf_dT = 2.0 * dope_du * u * 0.125;
-      Coefficients c = evaluate_impl(n, T, zf, (12.0 / sqrt_pi) * ome2);
+      const LawFactors f = law_factors(T);
+      Coefficients c = evaluate_impl(n, T, f.zf, f.cool);
       const double nu = solid_fraction(n);
       const double g0v = g0(nu), g = nu * g0v;
-      const double z = 1.0 + zf * g, zt = z + T_dzf_dT * g;
-      c.c2 = T * (z + zf * nu * (g0v + nu * dg0(nu)) + (2.0 / 3.0) * zt * zt);
+      const double z = 1.0 + f.zf * g, zt = z + f.T_dzf_dT * g;
+      c.c2 = T * (z + f.zf * nu * (g0v + nu * dg0(nu)) + (2.0 / 3.0) * zt * zt);
       return c;
     }
     const double nu = solid_fraction(n);
@@ -265,31 +263,33 @@ class Closures {
   template <bool Law>
   Coefficients evaluate_as(double n, double T) const {
     if constexpr (Law) {
-      double ope, ome2, dope_du, u;
-      m_thermal->at(T, ope, ome2, dope_du, u);
-      return evaluate_impl(n, T, 2.0 * ope, (12.0 / sqrt_pi) * ome2);
+      const LawFactors f = law_factors(T);
+      return evaluate_impl(n, T, f.zf, f.cool);
     } else {
       return evaluate_impl(n, T, m_zfac, m_cool);
     }
   }
 
  private:
+  // The thermal law's factors at T: zf = 2 <1 + e>, cool = (12/sqrt(pi)) <1 - e^2>, and T d(zf)/dT.
+  struct LawFactors {
+    double zf, cool, T_dzf_dT;
+  };
+  LawFactors law_factors(double T) const {
+    double ope, ome2, dope_du, u;
+    m_thermal->at(T, ope, ome2, dope_du, u);
+    return {2.0 * ope, (12.0 / sqrt_pi) * ome2, 2.0 * dope_du * u * 0.125};
+  }
   template <bool Law>
   double zfac(double T) const {
     if constexpr (Law) {
-      double ope, ome2, d, u;
-      m_thermal->at(T, ope, ome2, d, u);
-      return 2.0 * ope;
+      return law_factors(T).zf;
     } else {
       (void)T;
       return m_zfac;
     }
   }
-  double thermal_cool_factor(double T) const {
-    double ope, ome2, d, u;
-    m_thermal->at(T, ope, ome2, d, u);
-    return (12.0 / sqrt_pi) * ome2;
-  }
+  double thermal_cool_factor(double T) const { return law_factors(T).cool; }
   // The coefficients with the factors zf = 2 (1 + e) and cool = (12/sqrt(pi)) (1 - e^2) given.
   Coefficients evaluate_impl(double n, double T, double zf, double cool) const {
     const double nu = solid_fraction(n);
