@@ -289,7 +289,7 @@ void Solver::step() {
   // etd2 has no N^{n-1} on its first step: that step is etd1 (q = dt phi1(L dt)).
   std::vector<double> q_first;
   if (etd2 && !m_have_prev) q_first.resize(std::size_t(m_set.grid.ny));
-  StepState st{this, etd2, etd2 && m_have_prev, q_first.data()};
+  StepState st{this, etd2, etd2 && m_have_prev, q_first.empty() ? nullptr : q_first.data()};
   // N = DFT(-psi^3): the cube on each real row inside SlabFft::round_trip. When the local spectrum does
   // not fit in cache (fuse_bytes, 256 KiB as the row pass), each column of N goes straight into that column's
   // update while it is in cache (round_trip with a column op), so N never goes through memory except
