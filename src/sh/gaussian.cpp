@@ -490,8 +490,7 @@ void ziggurat_normals(const core::Philox4x32& rng, std::uint64_t a, std::uint64_
 #if defined(__x86_64__)
   // The SIMD kernel keeps the high counter word fixed within a call.
   const bool no_wrap = (b0 & 0xffffffffu) + count <= (std::uint64_t(1) << 32);
-  const bool small = count < (std::size_t(1) << 29);  // output positions fit 32 bits (avx512)
-  if (isa == Isa::avx512 && no_wrap && small && isa_available(Isa::avx512)) {
+  if (isa == Isa::avx512 && no_wrap && isa_available(Isa::avx512)) {
     block_avx512(rng, a, b0, count, out);
     return;
   }

@@ -224,35 +224,12 @@ class Closures {
   }
   template <bool Law>
   Coefficients evaluate_with_sound_speed_as(double n, double T) const {
-    if constexpr (Law) {
-      const LawFactors f = law_factors(T);
-      Coefficients c = evaluate_impl(n, T, f.zf, f.cool);
-      const double nu = solid_fraction(n);
-      const double g0v = g0(nu), g = nu * g0v;
-      const double z = 1.0 + f.zf * g, zt = z + f.T_dzf_dT * g;
-      c.c2 = T * (z + f.zf * nu * (g0v + nu * dg0(nu)) + (2.0 / 3.0) * zt * zt);
-      return c;
-    }
+    const LawFactors f = Law ? law_factors(T) : LawFactors{m_zfac, m_cool, 0.0};
+    Coefficients c = evaluate_impl(n, T, f.zf, f.cool);
     const double nu = solid_fraction(n);
-    const double g0v = g0(nu);
-    const double g = nu * g0v;
-    const double st = std::sqrt(T);
-    const double nst = n * st;
-    const double ig = 1.0 / g;
-    const bool clip = nu > m_p.nu_transport;  // dense-transport study (off by default)
-    const double gt = clip ? m_G_transport : g, igt = clip ? m_iG_transport : ig;
-    const double z = 1.0 + m_zfac * g;
-    Coefficients c;
-    c.p = n * T * z;
-    c.mu_kinetic = (5.0 * sqrt_pi / 96.0) * nst * igt;
-    c.kappa_kinetic = (225.0 * sqrt_pi / 1152.0) * nst * igt;
-    c.mu = c.mu_kinetic + (5.0 * sqrt_pi / 96.0) * nst * (16.0 / 5.0 + (64.0 / 25.0) * (1.0 + 12.0 / pi) * gt);
-    c.lambda = (8.0 / (3.0 * sqrt_pi)) * nst * gt;
-    c.kappa =
-        c.kappa_kinetic + (225.0 * sqrt_pi / 1152.0) * nst * (24.0 / 5.0 + (16.0 / 25.0) * (9.0 + 32.0 / pi) * gt);
-    c.gamma = m_cool * nst * T * g;
-    c.c2 = T * (z + m_zfac * nu * (g0v + nu * dg0(nu)) + (2.0 / 3.0) * z * z);
-    scale_transport(c);
+    const double g0v = g0(nu), g = nu * g0v;
+    const double z = 1.0 + f.zf * g, zt = Law ? z + f.T_dzf_dT * g : z;
+    c.c2 = T * (z + f.zf * nu * (g0v + nu * dg0(nu)) + (2.0 / 3.0) * zt * zt);
     return c;
   }
 
