@@ -14,6 +14,7 @@ together with wall seconds per cycle and steps per cycle.
   tools/continuum_study.py --study bc         # boundary-condition candidates (against MD: compare_profiles.py)
   tools/continuum_study.py --study custom --variants "a:-cont_dz 1" "b:-cont_dz 0.5" --reference b
   tools/continuum_study.py --study scheme_psi # time schemes on a growing stripe pattern (<psi^2> column)
+  tools/continuum_study.py --study scheme_psi_law  # the same on the MD-law pattern at f* = 0.25
 
 --study scheme_psi instead runs the quasi-2-D box of the onset scan (scenes/paper-42-onset.yaml, -ly 6,
 ceiling 40 sigma, dz = 0.5, the pattern-forming sensitivity setting -cont_nu_transport 0.60, seed 1,
@@ -27,6 +28,11 @@ condition for every variant, and reports against the reference variant, from /se
     err <z_cm>        = max over cycles of |mean z_cm - ref| (sigma)
 with wall seconds, steps and RHS evaluations (steps x stages) per cycle, and the raw positivity failures
 (n <= 0 or E < kinetic energy before the floors reset the cell) per cell update.
+
+--study scheme_psi_law does the same on the pattern that the closures as specified form with the MD's
+restitution law: scenes/paper-84-fstar0.25.yaml, -ly 6 (84 x 6), ceiling 40, dz = 0.25, -cont_restitution_law
+bizon_thermal, the lambda = 42 sigma mode seeded at 1e-2, Gamma = 2.2, --cycles 20 0: growth (x1e4 in
+<psi^2> by cycle ~13) and saturation (<psi^2> ~1.36).
 
     err_psi (mean of last 5) = |mean of the last 5 <psi^2> / the reference's - 1| (the saturated value
                                when the run reaches saturation)
@@ -114,6 +120,21 @@ PSI_STUDIES = {
                     ("ref ssp3 C=0.1 f=0.01", "-cont_scheme ssp3 -cont_stages 4 -cont_cfl 0.1 -cont_cooling_fraction 0.01")],
                    "ref ssp3 C=0.1 f=0.01", "scenes/paper-42-onset.yaml",
                    "-ly 6 -cont_height 40 -cont_dz 0.5 -cont_nu_transport 0.60 -seed 1", 1.9, (26, 0)),
+    # The same on a pattern of the closures as specified with the MD's restitution law (docs/continuum.md
+    # "Restitution law"): f* = 0.25, 84 x 6, the seeded lambda = 42 sigma mode grows at Gamma = 2.2 and saturates.
+    "scheme_psi_law": ([("euler C=0.4", "-cont_scheme euler -cont_cfl 0.4"),
+                        ("euler C=0.1 f=0.05", "-cont_scheme euler -cont_cfl 0.1 -cont_cooling_fraction 0.05"),
+                        ("ssp2 C=0.8", "-cont_scheme ssp2 -cont_cfl 0.8"),
+                        ("ssp2 C=0.4 f=0.1", "-cont_scheme ssp2 -cont_cfl 0.4 -cont_cooling_fraction 0.1"),
+                        ("ssp3 C=1.6", "-cont_scheme ssp3 -cont_stages 4 -cont_cfl 1.6"),
+                        ("ssp3(9) C=4.8 (default)", "-cont_scheme ssp3 -cont_stages 9 -cont_cfl 4.8"),
+                        ("ssp3(9) C=4.8 f=0.1", "-cont_scheme ssp3 -cont_stages 9 -cont_cfl 4.8 -cont_cooling_fraction 0.1"),
+                        ("ssp3(9) C=2.4 f=0.1", "-cont_scheme ssp3 -cont_stages 9 -cont_cfl 2.4 -cont_cooling_fraction 0.1"),
+                        ("ref ssp3(9) C=0.6 f=0.025",
+                         "-cont_scheme ssp3 -cont_stages 9 -cont_cfl 0.6 -cont_cooling_fraction 0.025")],
+                       "ref ssp3(9) C=0.6 f=0.025", "scenes/paper-84-fstar0.25.yaml",
+                       "-ly 6 -cont_height 40 -cont_dz 0.25 -cont_restitution_law bizon_thermal -cont_initial_mode 2 "
+                       "-cont_initial_noise 1e-2 -seed 1", 2.2, (20, 0)),
 }
 STAGES = {"euler": 1, "ssp2": 2, "ssp3": 9}  # without -cont_stages (ssp3 had 4 before 2026-12-23)
 
