@@ -37,7 +37,7 @@ namespace continuum {
 // collision kernel: the collisional pressure takes <(1 + e) v^2>/<v^2> for its (1 + e), the cooling
 // <(1 - e^2) v^3>/<v^3> for its (1 - e^2), with the relative normal speed v distributed as
 // exp(-v^2 / 4T) (docs/continuum.md "Restitution law"). An extension: it brings the laterally uniform
-// layer close to MD's; the onset is insensitive to it.
+// layer close to MD's and gives the model an onset at f* = 0.25 (Gamma_c ~2.17), none at 0.4174.
 enum class RestitutionLaw { constant, bizon_thermal };
 
 // The two thermal averages of the Bizon law as functions of T, tabulated (closed forms in regularised
@@ -192,7 +192,7 @@ class Closures {
            (1.0 / g + 24.0 / 5.0 + (16.0 / 25.0) * (9.0 + 32.0 / pi) * g) * m_p.transport_scale;
   }
   double cooling(double n, double T) const {
-    const double cool = thermal() ? thermal_cool_factor(T) : m_cool;
+    const double cool = thermal() ? law_factors(T).cool : m_cool;
     return cool * n * T * std::sqrt(T) * G(solid_fraction(n));
   }
 
@@ -266,7 +266,6 @@ class Closures {
       return m_zfac;
     }
   }
-  double thermal_cool_factor(double T) const { return law_factors(T).cool; }
   // The coefficients with the factors zf = 2 (1 + e) and cool = (12/sqrt(pi)) (1 - e^2) given.
   Coefficients evaluate_impl(double n, double T, double zf, double cool) const {
     const double nu = solid_fraction(n);
