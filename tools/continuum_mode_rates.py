@@ -9,10 +9,16 @@ cycles project the seed onto the Floquet modes and can change the power by decad
 and largest one-cycle rate over the same samples (their spread says how steady the rate is) and the
 power at the last sample (against the noise floor of the flow's round-off, ~1e-15 sigma^2 per mode).
 Rows carry the run's dense-transport cap (-cont_nu_transport; its default 1 is no cap: the model as
-specified) and seed amplitude (-cont_initial_noise), sorted by the cap, Gamma and wavelength L_x / m; a
-growing mode has s > 0.
+specified), f*, Δz and seed amplitude (-cont_initial_noise), sorted by the cap, f*, Δz, Gamma and wavelength
+L_x / m; a growing mode has s > 0.
 
-  tools/continuum_mode_rates.py runs/disp/L* [--from 5] [--csv F --note "..."]
+--neutral adds the neutral curve: for each (cap, f*, Δz, wavelength) run at two or more Gammas, the Gamma
+where the rate changes sign (linear interpolation between the two runs that bracket the first change
+from decay to growth; "> max" or "< min" when there is none), and for each (cap, f*, Δz) its lowest
+point: the critical Gamma_c and wavelength of the onset among the wavelengths run (a bracket only as
+fine as the wavelengths and Gammas sampled).
+
+  tools/continuum_mode_rates.py runs/disp/L* [--from 5] [--csv F --note "..."] [--neutral [--neutral-csv F]]
 """
 import argparse
 import csv
@@ -36,6 +42,8 @@ def rate_of(path, first=5):
         gamma = float(c["gamma"]) if "gamma" in c else float("nan")
         nu_t = float(c["cont_nu_transport"]) if "cont_nu_transport" in c else 1.0  # >= 1: no cap (as specified)
         seed = float(c["cont_initial_noise"]) if "cont_initial_noise" in c else float("nan")
+        fstar = float(c["fstar"]) if "fstar" in c else -1.0  # -1: not in the file (groups and sorts)
+        dz = float(c["cont_dz"]) if "cont_dz" in c else -1.0
         cyc, p = continuum_onset.mode_power(f, lx / m)  # the x-mode m, power of the unnormalised DFT
         nx = f["fields/zcm/" + next(iter(f["fields/zcm"]))].shape[1]
     p = p / float(nx) ** 2  # in sigma^2: the mean square of the mode's share of z_cm
@@ -45,9 +53,44 @@ def rate_of(path, first=5):
     logp = np.log(np.maximum(p[sel], 1e-300))
     s = float(np.polyfit(cyc[sel], logp, 1)[0])
     steps = np.diff(logp) / np.diff(cyc[sel])
-    return {"gamma": gamma, "nu_transport": nu_t, "seed": seed, "lx": lx, "mode": m, "wavelength": lx / m, "rate": s,
+    return {"gamma": gamma, "nu_transport": nu_t, "fstar": fstar, "dz": dz, "seed": seed, "lx": lx, "mode": m, "wavelength": lx / m, "rate": s,
             "rate_min": float(steps.min()), "rate_max": float(steps.max()), "power_last": float(p[-1]),
             "run": os.path.dirname(os.path.abspath(path))}
+
+
+def neutral_curve(rows):
+    """Neutral Gamma of each (cap, f*, dz, wavelength) and the lowest one of each (cap, f*, dz).
+
+    Returns (curve, critical): curve rows {nu_transport, fstar, dz, wavelength, gamma_n, below, above}
+    with gamma_n the interpolated zero of the rate (None when the runs do not bracket it; below/above the
+    bracketing Gammas, or the range run), critical rows the same for the lowest gamma_n of each group."""
+    groups = {}
+    for r in rows:
+        key = (r["nu_transport"], r["fstar"], r["dz"], round(r["wavelength"], 9))
+        groups.setdefault(key, []).append(r)
+    curve = []
+    for key, rs in sorted(groups.items()):
+        rs = sorted(rs, key=lambda r: r["gamma"])
+        g = [r["gamma"] for r in rs]
+        s = [r["rate"] for r in rs]
+        row = {"nu_transport": key[0], "fstar": key[1], "dz": key[2], "wavelength": key[3], "gamma_n": None,
+               "below": g[0], "above": g[-1], "bracketed": False}
+        for i in range(len(rs) - 1):
+            if s[i] < 0 <= s[i + 1]:
+                row.update(gamma_n=g[i] + (0 - s[i]) * (g[i + 1] - g[i]) / (s[i + 1] - s[i]), below=g[i],
+                           above=g[i + 1], bracketed=True)
+                break
+        if not row["bracketed"]:
+            row["kind"] = "all growing" if all(x >= 0 for x in s) else "all decaying" if all(x < 0 for x in s) else "no rise"
+        curve.append(row)
+    critical = {}
+    for row in curve:
+        if row["gamma_n"] is None:
+            continue
+        key = (row["nu_transport"], row["fstar"], row["dz"])
+        if key not in critical or row["gamma_n"] < critical[key]["gamma_n"]:
+            critical[key] = row
+    return curve, [critical[k] for k in sorted(critical)]
 
 
 def main(argv=None):
@@ -55,7 +98,9 @@ def main(argv=None):
     ap.add_argument("runs", nargs="+", help="run directories (each with results.h5)")
     ap.add_argument("--from", dest="first", type=float, default=5, help="first cycle of the fit (default 5)")
     ap.add_argument("--csv", help="write the table as CSV")
-    ap.add_argument("--note", action="append", default=[], help="comment line(s) at the top of the CSV")
+    ap.add_argument("--note", action="append", default=[], help="comment line(s) at the top of the CSV(s)")
+    ap.add_argument("--neutral", action="store_true", help="also the neutral curve and its lowest point")
+    ap.add_argument("--neutral-csv", help="write the neutral curve as CSV (with --neutral)")
     a = ap.parse_args(argv)
     rows = []
     for d in a.runs:
@@ -64,22 +109,46 @@ def main(argv=None):
             print(f"skipped {d}: no results.h5", file=sys.stderr)
             continue
         rows.append(rate_of(path, a.first))
-    rows.sort(key=lambda r: (r["nu_transport"], r["gamma"], r["wavelength"]))
-    print("| nu_t | Gamma | seed | L_x | mode | wavelength (sigma) | rate /cycle | one-cycle rates | power (last) |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    rows.sort(key=lambda r: (r["nu_transport"], r["fstar"], r["dz"], r["gamma"], r["wavelength"]))
+    print("| nu_t | f* | dz | Gamma | seed | L_x | mode | wavelength (sigma) | rate /cycle | one-cycle rates | "
+          "power (last) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r['nu_transport']:g} | {r['gamma']:.3f} | {r['seed']:g} | {r['lx']:g} | {r['mode']} | "
+        print(f"| {r['nu_transport']:g} | {r['fstar']:g} | {r['dz']:g} | {r['gamma']:.3f} | {r['seed']:g} | "
+              f"{r['lx']:g} | {r['mode']} | "
               f"{r['wavelength']:.2f} | {r['rate']:+.3f} | "
               f"{r['rate_min']:+.2f} … {r['rate_max']:+.2f} | {r['power_last']:.2e} |")
     if a.csv:
         with open(a.csv, "w", newline="") as f:
             for n in a.note:
                 f.write(f"# {n}\n")
-            w = csv.DictWriter(f, fieldnames=["nu_transport", "gamma", "seed", "lx", "mode", "wavelength", "rate",
-                                              "rate_min", "rate_max", "power_last"])
+            w = csv.DictWriter(f, fieldnames=["nu_transport", "fstar", "dz", "gamma", "seed", "lx", "mode", "wavelength",
+                                              "rate", "rate_min", "rate_max", "power_last"])
             w.writeheader()
             for r in rows:
                 w.writerow({k: r[k] for k in w.fieldnames})
+    if a.neutral:
+        curve, critical = neutral_curve(rows)
+        print("\nNeutral curve (zero of the rate in Gamma, linear between the bracketing runs):\n")
+        print("| nu_t | f* | dz | wavelength (sigma) | neutral Gamma | bracket |")
+        print("|---|---|---|---|---|---|")
+        for c in curve:
+            gn = f"{c['gamma_n']:.3f}" if c["bracketed"] else f"({c['kind']})"
+            print(f"| {c['nu_transport']:g} | {c['fstar']:g} | {c['dz']:g} | {c['wavelength']:.2f} | {gn} | "
+                  f"[{c['below']:.3f}, {c['above']:.3f}] |")
+        print("\nLowest point (onset among the wavelengths run):\n")
+        for c in critical:
+            print(f"  nu_t {c['nu_transport']:g}, f* {c['fstar']:g}, dz {c['dz']:g}: Gamma_c = {c['gamma_n']:.3f} "
+                  f"at wavelength {c['wavelength']:.2f} (bracket [{c['below']:.3f}, {c['above']:.3f}])")
+        if a.neutral_csv:
+            with open(a.neutral_csv, "w", newline="") as f:
+                for n in a.note:
+                    f.write(f"# {n}\n")
+                w = csv.DictWriter(f, fieldnames=["nu_transport", "fstar", "dz", "wavelength", "gamma_n", "below",
+                                                  "above", "bracketed"])
+                w.writeheader()
+                for c in curve:
+                    w.writerow({k: ("" if c[k] is None else c[k]) for k in w.fieldnames})
     return 0
 
 

@@ -2,7 +2,8 @@
 """tools/continuum_mode_rates.py on synthetic runs with known answers: the seeded mode's power grows or
 decays at the rate put in (to 1e-9, from the fit over cycles >= 5, whatever the first cycles do and
 whatever another mode does), the wavelength is L_x / m from the run's configuration, the one-cycle
-rates bracket the fit, and a run without a seeded mode is refused."""
+rates bracket the fit, and a run without a seeded mode is refused; the neutral curve recovers the Gamma
+where a rate linear in Gamma vanishes (to 1e-9), per wavelength and f*, and its lowest point."""
 import os
 import sys
 import tempfile
@@ -16,7 +17,7 @@ import continuum_mode_rates as tool  # noqa: E402
 NY = 3
 
 
-def write_run(d, lx, m, gamma, rate, wobble=0.0):
+def write_run(d, lx, m, gamma, rate, wobble=0.0, fstar=None):
     """z_cm = 4 + A(c) cos(2 pi m x / lx) + a disturbing mode m + 1; the power of mode m grows as exp(rate c)
     from cycle 5 on, after two cycles that change it by decades."""
     os.makedirs(d)
@@ -24,6 +25,8 @@ def write_run(d, lx, m, gamma, rate, wobble=0.0):
     x = (np.arange(nx) + 0.5) * 2.0
     with h5py.File(os.path.join(d, "results.h5"), "w") as f:
         f.create_group("config").attrs.update({"lx": lx, "gamma": gamma, "cont_initial_mode": m})
+        if fstar is not None:
+            f["config"].attrs.update({"fstar": fstar, "cont_dz": 0.25})
         for c in range(1, 13):
             amp = 1e-3 * np.exp(0.5 * rate * c) * (1e2 if c < 3 else 1.0) * (1 + wobble * (c % 2) * (c < 5))
             z = 4.0 + amp * np.cos(2 * np.pi * m * x / lx) + 1e-2 * np.cos(2 * np.pi * (m + 1) * x / lx)
@@ -59,5 +62,24 @@ with tempfile.TemporaryDirectory() as root:
         print("a random-seed run was accepted")
     except ValueError as e:
         print("refused:", e)
+    # The neutral curve: rate = a (Gamma - Gamma_n(lambda)), Gamma_n = 2.13 (28 sigma), 2.11 (32), none
+    # in range (20: all decaying); at another f* 2.25 (28). Lowest point at f* 0.25: 2.11 at 32 sigma.
+    want = {(0.25, 28.0): 2.13, (0.25, 32.0): 2.11, (0.30, 28.0): 2.25}
+    runs = []
+    for (fs, lam), gn in list(want.items()) + [((0.25, 20.0), 2.5)]:
+        for g in (2.05, 2.1, 2.15, 2.2, 2.3):
+            d = os.path.join(root, f"n{fs}-{lam}-{g}")
+            write_run(d, lam, 1, g, 1.7 * (g - gn), fstar=fs)
+            runs.append(tool.rate_of(os.path.join(d, "results.h5")))
+    curve, critical = tool.neutral_curve(runs)
+    for c in curve:
+        key = (c["fstar"], c["wavelength"])
+        good = (abs(c["gamma_n"] - want[key]) < 1e-9) if key in want else (c["gamma_n"] is None and c["kind"] == "all decaying")
+        print("neutral", key, c["gamma_n"], c.get("kind"), [c["below"], c["above"]], "ok" if good else "WRONG")
+        ok &= good
+    low = {c["fstar"]: (c["gamma_n"], c["wavelength"]) for c in critical}
+    good = abs(low[0.25][0] - 2.11) < 1e-9 and low[0.25][1] == 32.0 and abs(low[0.30][0] - 2.25) < 1e-9
+    print("lowest", low, "ok" if good else "WRONG")
+    ok &= good
 print("PASS" if ok else "FAIL")
 sys.exit(0 if ok else 1)
