@@ -16,7 +16,8 @@ L_x / m; a growing mode has s > 0.
 where the rate changes sign (linear interpolation between the two runs that bracket the first change
 from decay to growth; "> max" or "< min" when there is none), and for each (cap, f*, Δz) its lowest
 point: the critical Gamma_c and wavelength of the onset among the wavelengths run (a bracket only as
-fine as the wavelengths and Gammas sampled).
+fine as the wavelengths and Gammas sampled; flagged as an upper bound when some wavelength grows at every
+Gamma run, from Gamma_c or below).
 
   tools/continuum_mode_rates.py runs/disp/L* [--from 5] [--csv F --note "..."] [--neutral [--neutral-csv F]]
 """
@@ -90,6 +91,12 @@ def neutral_curve(rows):
         key = (row["nu_transport"], row["fstar"], row["dz"])
         if key not in critical or row["gamma_n"] < critical[key]["gamma_n"]:
             critical[key] = row
+    # A wavelength that grows at every Gamma run from at or below Gamma_c has its neutral Gamma lower
+    # still, unmeasured: then Gamma_c is an upper bound only.
+    for key, c in critical.items():
+        c["unbracketed_growing"] = [r["wavelength"] for r in curve
+                                    if (r["nu_transport"], r["fstar"], r["dz"]) == key and not r["bracketed"]
+                                    and r["kind"] == "all growing" and r["below"] <= c["gamma_n"]]
     return curve, [critical[k] for k in sorted(critical)]
 
 
@@ -140,6 +147,9 @@ def main(argv=None):
         for c in critical:
             print(f"  nu_t {c['nu_transport']:g}, f* {c['fstar']:g}, dz {c['dz']:g}: Gamma_c = {c['gamma_n']:.3f} "
                   f"at wavelength {c['wavelength']:.2f} (bracket [{c['below']:.3f}, {c['above']:.3f}])")
+            if c["unbracketed_growing"]:
+                print("    an upper bound only: growing at every Gamma run, from below it: wavelength(s) "
+                      + ", ".join(f"{w:.2f}" for w in c["unbracketed_growing"]))
         if a.neutral_csv:
             with open(a.neutral_csv, "w", newline="") as f:
                 for n in a.note:

@@ -71,14 +71,24 @@ with tempfile.TemporaryDirectory() as root:
             d = os.path.join(root, f"n{fs}-{lam}-{g}")
             write_run(d, lam, 1, g, 1.7 * (g - gn), fstar=fs)
             runs.append(tool.rate_of(os.path.join(d, "results.h5")))
+    # At f* 0.30 a wavelength that grows at every Gamma run from 2.2 <= 2.25: Gamma_c is an upper bound.
+    for g in (2.2, 2.3):
+        d = os.path.join(root, f"grow-{g}")
+        write_run(d, 24.0, 1, g, 0.4, fstar=0.30)
+        runs.append(tool.rate_of(os.path.join(d, "results.h5")))
     curve, critical = tool.neutral_curve(runs)
     for c in curve:
         key = (c["fstar"], c["wavelength"])
-        good = (abs(c["gamma_n"] - want[key]) < 1e-9) if key in want else (c["gamma_n"] is None and c["kind"] == "all decaying")
+        if key in want:
+            good = abs(c["gamma_n"] - want[key]) < 1e-9
+        else:
+            good = c["gamma_n"] is None and c["kind"] == ("all growing" if key == (0.30, 24.0) else "all decaying")
         print("neutral", key, c["gamma_n"], c.get("kind"), [c["below"], c["above"]], "ok" if good else "WRONG")
         ok &= good
     low = {c["fstar"]: (c["gamma_n"], c["wavelength"]) for c in critical}
     good = abs(low[0.25][0] - 2.11) < 1e-9 and low[0.25][1] == 32.0 and abs(low[0.30][0] - 2.25) < 1e-9
+    flags = {c["fstar"]: c["unbracketed_growing"] for c in critical}
+    good &= flags[0.25] == [] and flags[0.30] == [24.0]
     print("lowest", low, "ok" if good else "WRONG")
     ok &= good
 print("PASS" if ok else "FAIL")
