@@ -19,7 +19,12 @@ point: the critical Gamma_c and wavelength of the onset among the wavelengths ru
 fine as the wavelengths and Gammas sampled; flagged as an upper bound when some wavelength grows at every
 Gamma run, from Gamma_c or below).
 
-  tools/continuum_mode_rates.py runs/disp/L* [--from 5] [--csv F --note "..."] [--neutral [--neutral-csv F]]
+--plot F (with --neutral) draws the neutral curves, one per (cap, f*, dz): the interpolated neutral Gammas,
+and for wavelengths without a sign change a triangle at the Gamma range's end (up: decays up to there,
+the neutral Gamma is above; down: grows from there, it is below).
+
+  tools/continuum_mode_rates.py runs/disp/L* [--from 5] [--csv F --note "..."] [--neutral [--neutral-csv F]
+                                [--plot F.png]]
 """
 import argparse
 import csv
@@ -108,6 +113,7 @@ def main(argv=None):
     ap.add_argument("--note", action="append", default=[], help="comment line(s) at the top of the CSV(s)")
     ap.add_argument("--neutral", action="store_true", help="also the neutral curve and its lowest point")
     ap.add_argument("--neutral-csv", help="write the neutral curve as CSV (with --neutral)")
+    ap.add_argument("--plot", help="draw the neutral curves into this PNG (with --neutral)")
     a = ap.parse_args(argv)
     rows = []
     for d in a.runs:
@@ -159,7 +165,37 @@ def main(argv=None):
                 w.writeheader()
                 for c in curve:
                     w.writerow({k: ("" if c[k] is None else c[k]) for k in w.fieldnames})
+        if a.plot:
+            plot_neutral(curve, a.plot)
     return 0
+
+
+def plot_neutral(curve, path):
+    """The neutral curves (Gamma_n against wavelength), one colour per (cap, f*, dz)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    keys = sorted({(c["nu_transport"], c["fstar"], c["dz"]) for c in curve})
+    for i, key in enumerate(keys):
+        col = f"C{i}"
+        rs = sorted((c for c in curve if (c["nu_transport"], c["fstar"], c["dz"]) == key), key=lambda c: c["wavelength"])
+        lam = [c["wavelength"] for c in rs if c["bracketed"]]
+        gn = [c["gamma_n"] for c in rs if c["bracketed"]]
+        cap = "" if key[0] >= 1 else f", nu_t {key[0]:g}"
+        ax.plot(lam, gn, "o-", color=col, label=f"f* = {key[1]:g}, dz = {key[2]:g}{cap}")
+        for c in rs:
+            if not c["bracketed"] and c["kind"] == "all decaying":
+                ax.plot(c["wavelength"], c["above"], "^", color=col, mfc="none")
+            elif not c["bracketed"] and c["kind"] == "all growing":
+                ax.plot(c["wavelength"], c["below"], "v", color=col, mfc="none")
+    ax.set_xlabel("wavelength (sigma)")
+    ax.set_ylabel("neutral Gamma")
+    ax.set_title("neutral curves (open triangles: neutral Gamma above / below)")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
 
 
 if __name__ == "__main__":
