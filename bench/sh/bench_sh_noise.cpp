@@ -1,7 +1,8 @@
 // Cost of the SH noise generators alone (docs/benchmarks.md, "sh"): ns per Philox call = 4 normals.
 //   bench_sh_noise [counters per block (512 = one 1024^2 column)] [blocks (513)]
-// Candidates, interleaved in each of 15 rounds (medians and minima): the philox4x32 block ziggurat on
-// every kernel this CPU runs (sh::ziggurat_normals(rng, a, b0, count, out, isa)), the same one counter
+// Candidates, interleaved in each of 15 rounds (medians and minima): the philox4x32 block ziggurat and the
+// philox4x32_bm block Box-Muller (the default) on every kernel this CPU runs (sh::ziggurat_normals,
+// sh::box_muller_normals(rng, a, b0, count, out, isa)), the ziggurat one counter
 // at a time (the scalar reference), and the original philox4x64 generator one counter at a time.
 #include <algorithm>
 #include <chrono>
@@ -28,6 +29,10 @@ int main(int argc, char** argv) {
     names.push_back("philox4x32 block " + sh::isa_name(isa));
     fs.push_back([&, isa] {
       for (std::size_t b = 0; b < blocks; ++b) sh::ziggurat_normals(rng32, step, b * block, block, out.data(), isa);
+    });
+    names.push_back("philox4x32_bm block " + sh::isa_name(isa));
+    fs.push_back([&, isa] {
+      for (std::size_t b = 0; b < blocks; ++b) sh::box_muller_normals(rng32, step, b * block, block, out.data(), isa);
     });
   }
   names.push_back("philox4x32 one counter");

@@ -3,8 +3,9 @@
 // For each square grid: the median time of a forward + backward transform pair of sh::SlabFft (the
 // rank-independent transform the solver uses), of plain fftw_mpi r2c/c2r 2D transforms with transposed
 // output (FFTW_ESTIMATE and FFTW_MEASURE), and of one solver step without noise (F = 0) and with noise
-// (F = 1.2e-2, the paper's value) with each noise generator (-sh_noise_generator philox4x32, the
-// default, on every SIMD kernel this CPU runs, and the original philox4x64), and the noise draws alone
+// (F = 1.2e-2, the paper's value) with each noise generator (-sh_noise_generator philox4x32 on every
+// SIMD kernel this CPU runs, the original philox4x64, and the default philox4x32_bm on the fastest
+// kernel), and the noise draws alone
 // (all local columns of one step). Ratios: each candidate / FFT pair (target for a step: <= 1.3),
 // SlabFft / fftw_mpi.
 #include <fftw3-mpi.h>
@@ -118,6 +119,9 @@ int main(int argc, char** argv) {
     set.isa = sh::best_isa();
     set.noise_generator = sh::NoiseGenerator::philox4x64;
     noisy.push_back(std::make_unique<sh::Solver>(comm, set));
+    set.noise_generator = sh::NoiseGenerator::philox4x32_bm;  // the table-free Box-Muller, best kernel
+    sh::Solver bm(comm, set);
+    bm.set_random(0.1);
     for (auto& s : noisy) s->set_random(0.1);
     // The noise of one step alone (every local column), drawn as the solver draws it.
     const core::Philox4x32 rng32(1, core::Stream::sh_noise);
@@ -126,10 +130,10 @@ int main(int argc, char** argv) {
     std::vector<sh::Complex> xi(static_cast<std::size_t>(chunk * n));
     std::uint64_t draw_step = 0;
     const sh::SlabFft& f = quiet.fft();
-    auto draw32 = [&](sh::Isa isa) {
+    auto draw32 = [&](sh::Isa isa, sh::Normals normals) {
       for (int ml = 0; ml < f.cols(); ml += chunk) {
         const int m = f.col_start() + ml, cols = std::min(chunk, f.cols() - ml);
-        sh::draw_columns_noise(rng32, draw_step, n, n, m, cols, xi.data(), isa);
+        sh::draw_columns_noise(rng32, draw_step, n, n, m, cols, xi.data(), isa, normals);
       }
       ++draw_step;
     };
@@ -154,10 +158,14 @@ int main(int argc, char** argv) {
     }
     names.push_back("step F philox4x64");
     fs.push_back([&] { noisy.back()->step(); });
+    names.push_back("step F philox4x32_bm " + sh::isa_name(isas[0]));
+    fs.push_back([&] { bm.step(); });
     for (const sh::Isa isa : isas) {
       names.push_back("noise only philox4x32 " + sh::isa_name(isa));
-      fs.push_back([&, isa] { draw32(isa); });
+      fs.push_back([&, isa] { draw32(isa, sh::Normals::ziggurat); });
     }
+    names.push_back("noise only philox4x32_bm " + sh::isa_name(isas[0]));
+    fs.push_back([&] { draw32(isas[0], sh::Normals::box_muller); });
     names.push_back("noise only philox4x64");
     fs.push_back(draw64);
     const Timings tm = interleaved_timings(comm, reps, iters, fs);
@@ -168,8 +176,8 @@ int main(int argc, char** argv) {
       for (std::size_t k = 0; k < t.size(); ++k)
         std::printf("  %-30s %11.4g %11.4g %7.3f %7.3f\n", names[k].c_str(), t[k], tm.min[k], t[k] / t[0],
                     tm.min[k] / tm.min[0]);
-      std::printf("  SlabFft / best fftw_mpi: %.3f; steps/s (default noise): %.4g\n", t[0] / std::min(t[1], t[2]),
-                  1.0 / t[4]);
+      std::printf("  SlabFft / best fftw_mpi: %.3f; steps/s (default noise, philox4x32_bm): %.4g\n",
+                  t[0] / std::min(t[1], t[2]), 1.0 / t[5 + isas.size()]);
     }
   }
   fftw_mpi_cleanup();

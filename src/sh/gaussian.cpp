@@ -199,6 +199,116 @@ void block_generic(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b
   for (std::size_t j = 0; j < count; ++j) normals32(rng, a, b0 + j, out + 4 * j);
 }
 
+// ---- Box-Muller without tables (philox4x32_bm) ----
+// One pair per two words (u, v), in single precision with polynomials of our own, so that the SIMD
+// kernels and this scalar reference give the same bits: every operation is an IEEE single operation
+// (fmaf, sqrtf, exact conversions, bit operations), evaluated in the same order (-ffp-contract=off).
+//   U = (floor(u / 2^8) + 1) 2^-24 in (0, 1]: x = U 2^24 = 2^e m with m in [1/sqrt2, sqrt2) (exponent and
+//   mantissa bits, then halved where m >= sqrt2), so ln U = (e - 24) ln2 + ln m, ln m = f P(f), f = m - 1,
+//   P of degree 8 (Estrin);  r = sqrt(-2 ln U) <= 5.77.
+//   theta = (pi/2) (q + t): q the top two bits of v, t = bits 6-29 of v over 2^24 in [0, 1); sin and cos of
+//   (pi/2) t as t S(t^2) and C(t^2) (degrees 4 and 5 in t^2), rotated into quadrant q by swaps and signs.
+//   z0 = r cos theta, z1 = r sin theta, then converted to double (exactly).
+// Coefficients: least-squares fits on Chebyshev nodes, rounded to single. Largest error against a double
+// Box-Muller of the same words 9.2e-7 absolute (3.2e-7 relative in r): the single precision's rounding.
+// Normal k of counter (a, b): pair k / 2 from words 2 (k / 2) and 2 (k / 2) + 1, component k % 2.
+constexpr float bm_ln[9] = {0x1.000000p+0f,  -0x1.fffff8p-2f, 0x1.555790p-2f,  -0x1.0005a6p-2f, 0x1.98b80ap-3f,
+                            -0x1.5329bep-3f, 0x1.322850p-3f,  -0x1.26729ep-3f, 0x1.6626eap-4f};
+constexpr float bm_sin[5] = {0x1.921fb6p+0f, -0x1.4abbc6p-1f, 0x1.46693cp-4f, -0x1.3259fap-8f, 0x1.3e7abap-13f};
+constexpr float bm_cos[6] = {0x1.000000p+0f,  -0x1.3bd3ccp+0f, 0x1.03c1e6p-2f,
+                             -0x1.55d0b4p-6f, 0x1.e12f3cp-11f, -0x1.901bcap-16f};
+constexpr float bm_ln2 = 0x1.62e430p-1f, bm_sqrt2 = 0x1.6a09e6p+0f;
+
+namespace bm_scalar {
+#define BM_FN inline
+using VF = float;
+using VI = std::uint32_t;
+using VM = bool;
+inline VF fset(float c) {
+  return c;
+}
+inline VI iset(int c) {
+  return VI(c);
+}
+inline VF cvt(VI i) {
+  return float(std::int32_t(i));  // signed, as the SIMD conversions (e < 0)
+}
+inline VI fbits(VF f) {
+  VI u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
+inline VF bitsf(VI u) {
+  VF f;
+  std::memcpy(&f, &u, sizeof f);
+  return f;
+}
+inline VI iadd(VI a, VI b) {
+  return a + b;
+}
+inline VI isub(VI a, VI b) {
+  return a - b;
+}
+inline VI iand(VI a, VI b) {
+  return a & b;
+}
+inline VI ior(VI a, VI b) {
+  return a | b;
+}
+inline VI ixor(VI a, VI b) {
+  return a ^ b;
+}
+inline VI isrl(VI a, int n) {
+  return a >> n;
+}
+inline VI isll(VI a, int n) {
+  return a << n;
+}
+inline VF fmul(VF a, VF b) {
+  return a * b;
+}
+inline VF fsub(VF a, VF b) {
+  return a - b;
+}
+inline VF ffma(VF a, VF b, VF c) {
+  return std::fmaf(a, b, c);
+}
+inline VF fsqrt(VF a) {
+  return std::sqrt(a);
+}
+inline VM ge(VF a, VF b) {
+  return a >= b;
+}
+inline VM has_bit(VI v, int bit) {
+  return (v >> bit) & 1u;
+}
+inline VF fsel(VM m, VF a, VF b) {
+  return m ? a : b;
+}
+inline VI isel(VM m, VI a, VI b) {
+  return m ? a : b;
+}
+#include "sh/box_muller_lanes.inc"
+#undef BM_FN
+}  // namespace bm_scalar
+
+inline void box_muller_pair(std::uint32_t u, std::uint32_t v, double* z) {
+  float z0, z1;
+  bm_scalar::box_muller_lanes(u, v, z0, z1);
+  z[0] = double(z0);
+  z[1] = double(z1);
+}
+
+inline void box_muller4(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b, double* z) {
+  const auto w = rng.bits(a, b);
+  box_muller_pair(w[0], w[1], z);
+  box_muller_pair(w[2], w[3], z + 2);
+}
+
+void bm_block_generic(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0, std::size_t count, double* out) {
+  for (std::size_t j = 0; j < count; ++j) box_muller4(rng, a, b0 + j, out + 4 * j);
+}
+
 #if defined(__x86_64__)
 constexpr std::uint32_t philox_m0 = 0xD2511F53, philox_m1 = 0xCD9E8D57;  // Random123's Philox4x32 constants
 constexpr std::uint32_t philox_w0 = 0x9E3779B9, philox_w1 = 0xBB67AE85;
@@ -253,28 +363,28 @@ __attribute__((target("avx2"), always_inline)) inline void store4x4(double* out,
   _mm256_storeu_pd(out + 12, _mm256_permute2f128_pd(t1, t3, 0x31));
 }
 
-// Philox4x32-10 for 8 consecutive counters per iteration (the low counter word must not wrap inside
-// the block: the caller checks), then the ziggurat's fast path; the few failed words go to slow32.
-// A last, partial iteration computes 8 counters and keeps the first ones (the others are discarded).
-__attribute__((target("avx2"))) void block_avx2(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0,
-                                                std::size_t count, double* out) {
-  const Tables32& t = tables32();
-  const auto key = rng.key();
-  const auto c0 = core::Philox4x32::counter(a, b0);
-  const __m256i m0 = _mm256_set1_epi32(int(philox_m0)), m1 = _mm256_set1_epi32(int(philox_m1));
-  __m256i k0[10], k1[10];
-  for (int r = 0; r < 10; ++r) {
-    k0[r] = _mm256_set1_epi32(int(key[0] + std::uint32_t(r) * philox_w0));
-    k1[r] = _mm256_set1_epi32(int(key[1] + std::uint32_t(r) * philox_w1));
+// Philox4x32-10 of 8 consecutive counters (b0 + c + lane) in 32-bit lanes: the key schedule once per block.
+struct Philox8 {
+  __m256i m0, m1, k0[10], k1[10], iota;
+  r123::Philox4x32::ctr_type c0;
+  __attribute__((target("avx2"))) Philox8(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0)
+      : c0(core::Philox4x32::counter(a, b0)) {
+    const auto key = rng.key();
+    m0 = _mm256_set1_epi32(int(philox_m0));
+    m1 = _mm256_set1_epi32(int(philox_m1));
+    for (int r = 0; r < 10; ++r) {
+      k0[r] = _mm256_set1_epi32(int(key[0] + std::uint32_t(r) * philox_w0));
+      k1[r] = _mm256_set1_epi32(int(key[1] + std::uint32_t(r) * philox_w1));
+    }
+    iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   }
-  const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  alignas(32) double tail[32];  // the last, partial iteration: only its first count - c counters are kept
-  for (std::size_t c = 0; c < count; c += 8) {
-    const bool partial = c + 8 > count;
-    const unsigned valid = partial ? (1u << (count - c)) - 1 : 0xffu;
-    __m256i x0 = _mm256_add_epi32(_mm256_set1_epi32(int(c0[0] + std::uint32_t(c))), iota);
-    __m256i x1 = _mm256_set1_epi32(int(c0[1])), x2 = _mm256_set1_epi32(int(c0[2]));
-    __m256i x3 = _mm256_set1_epi32(int(c0[3]));
+  // Words x0..x3 of counters b0 + c .. b0 + c + 7.
+  __attribute__((target("avx2"), always_inline)) inline void words(std::size_t c, __m256i& x0, __m256i& x1, __m256i& x2,
+                                                                   __m256i& x3) const {
+    x0 = _mm256_add_epi32(_mm256_set1_epi32(int(c0[0] + std::uint32_t(c))), iota);
+    x1 = _mm256_set1_epi32(int(c0[1]));
+    x2 = _mm256_set1_epi32(int(c0[2]));
+    x3 = _mm256_set1_epi32(int(c0[3]));
     for (int r = 0; r < 10; ++r) {
       __m256i hi0, lo0, hi1, lo1;
       mulhilo8(m0, x0, hi0, lo0);
@@ -284,6 +394,22 @@ __attribute__((target("avx2"))) void block_avx2(const core::Philox4x32& rng, std
       x2 = _mm256_xor_si256(_mm256_xor_si256(hi0, x3), k1[r]);
       x3 = lo0;
     }
+  }
+};
+
+// Philox4x32-10 for 8 consecutive counters per iteration (the low counter word must not wrap inside
+// the block: the caller checks), then the ziggurat's fast path; the few failed words go to slow32.
+// A last, partial iteration computes 8 counters and keeps the first ones (the others are discarded).
+__attribute__((target("avx2"))) void block_avx2(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0,
+                                                std::size_t count, double* out) {
+  const Tables32& t = tables32();
+  const Philox8 philox(rng, a, b0);
+  alignas(32) double tail[32];  // the last, partial iteration: only its first count - c counters are kept
+  for (std::size_t c = 0; c < count; c += 8) {
+    const bool partial = c + 8 > count;
+    const unsigned valid = partial ? (1u << (count - c)) - 1 : 0xffu;
+    __m256i x0, x1, x2, x3;
+    philox.words(c, x0, x1, x2, x3);
     __m256d z[4][2];
     unsigned rej[4];
     rej[0] = ziggurat8(t, x0, z[0][0], z[0][1]) & valid;
@@ -312,6 +438,99 @@ __attribute__((target("avx2"))) void block_avx2(const core::Philox4x32& rng, std
   }
 }
 
+// Box-Muller of 8 word pairs (box_muller_lanes.inc with 8 lanes; AVX2 + FMA).
+namespace bm_avx2 {
+#define BM_FN __attribute__((target("avx2,fma"), always_inline)) inline
+using VF = __m256;
+using VI = __m256i;
+using VM = __m256;  // all-ones lanes
+BM_FN VF fset(float c) {
+  return _mm256_set1_ps(c);
+}
+BM_FN VI iset(int c) {
+  return _mm256_set1_epi32(c);
+}
+BM_FN VF cvt(VI i) {
+  return _mm256_cvtepi32_ps(i);
+}
+BM_FN VI fbits(VF f) {
+  return _mm256_castps_si256(f);
+}
+BM_FN VF bitsf(VI i) {
+  return _mm256_castsi256_ps(i);
+}
+BM_FN VI iadd(VI a, VI b) {
+  return _mm256_add_epi32(a, b);
+}
+BM_FN VI isub(VI a, VI b) {
+  return _mm256_sub_epi32(a, b);
+}
+BM_FN VI iand(VI a, VI b) {
+  return _mm256_and_si256(a, b);
+}
+BM_FN VI ior(VI a, VI b) {
+  return _mm256_or_si256(a, b);
+}
+BM_FN VI ixor(VI a, VI b) {
+  return _mm256_xor_si256(a, b);
+}
+BM_FN VI isrl(VI a, int n) {
+  return _mm256_srli_epi32(a, n);
+}
+BM_FN VI isll(VI a, int n) {
+  return _mm256_slli_epi32(a, n);
+}
+BM_FN VF fmul(VF a, VF b) {
+  return _mm256_mul_ps(a, b);
+}
+BM_FN VF fsub(VF a, VF b) {
+  return _mm256_sub_ps(a, b);
+}
+BM_FN VF ffma(VF a, VF b, VF c) {
+  return _mm256_fmadd_ps(a, b, c);
+}
+BM_FN VF fsqrt(VF a) {
+  return _mm256_sqrt_ps(a);
+}
+BM_FN VM ge(VF a, VF b) {
+  return _mm256_cmp_ps(a, b, _CMP_GE_OQ);
+}
+BM_FN VM has_bit(VI v, int bit) {
+  return _mm256_castsi256_ps(_mm256_srai_epi32(_mm256_slli_epi32(v, 31 - bit), 31));
+}
+BM_FN VF fsel(VM m, VF a, VF b) {
+  return _mm256_blendv_ps(b, a, m);
+}
+BM_FN VI isel(VM m, VI a, VI b) {
+  return _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(b), _mm256_castsi256_ps(a), m));
+}
+#include "sh/box_muller_lanes.inc"
+#undef BM_FN
+}  // namespace bm_avx2
+
+// Philox4x32-10 as in block_avx2, then the Box-Muller lanes of the word pairs (w0, w1) and (w2, w3).
+__attribute__((target("avx2,fma"))) void bm_block_avx2(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0,
+                                                       std::size_t count, double* out) {
+  const Philox8 philox(rng, a, b0);
+  alignas(32) double tail[32];
+  for (std::size_t c = 0; c < count; c += 8) {
+    const bool partial = c + 8 > count;
+    __m256i x0, x1, x2, x3;
+    philox.words(c, x0, x1, x2, x3);
+    __m256 z[4];
+    bm_avx2::box_muller_lanes(x0, x1, z[0], z[1]);
+    bm_avx2::box_muller_lanes(x2, x3, z[2], z[3]);
+    double* o = partial ? tail : out + 4 * c;
+    for (int h = 0; h < 2; ++h) {
+      __m256d d[4];
+      for (int k = 0; k < 4; ++k)
+        d[k] = _mm256_cvtps_pd(h ? _mm256_extractf128_ps(z[k], 1) : _mm256_castps256_ps128(z[k]));
+      store4x4(o + 16 * h, d[0], d[1], d[2], d[3]);
+    }
+    if (partial) std::memcpy(out + 4 * c, tail, sizeof(double) * 4 * (count - c));
+  }
+}
+
 // The same with AVX-512F, 16 counters per iteration held as two vectors of 8 counters, each counter
 // word in the low half of a 64-bit lane (the "split" form): _mm512_mul_epu32 then gives a round's
 // 32 x 32 -> 64-bit product of all 8 lanes at once, hi is one shift, lo is the product itself (its
@@ -336,6 +555,34 @@ SH_AVX512 __attribute__((always_inline)) inline void round8(__m512i& x0, __m512i
   x2 = _mm512_ternarylogic_epi64(_mm512_srli_epi64(p0, 32), x3, k1, 0x96);  // hi0 ^ x3 ^ k1
   x3 = p0;                                                                  // lo0
 }
+
+// Philox4x32-10 of 16 consecutive counters (b0 + c + 8 h + lane) as two vectors of 8 in split form.
+struct Philox16 {
+  __m512i m0, m1, k0[10], k1[10], iota;
+  r123::Philox4x32::ctr_type c0;
+  SH_AVX512 Philox16(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0)
+      : c0(core::Philox4x32::counter(a, b0)) {
+    const auto key = rng.key();
+    m0 = _mm512_set1_epi64(philox_m0);
+    m1 = _mm512_set1_epi64(philox_m1);
+    for (int r = 0; r < 10; ++r) {
+      k0[r] = _mm512_set1_epi64(std::uint32_t(key[0] + std::uint32_t(r) * philox_w0));
+      k1[r] = _mm512_set1_epi64(std::uint32_t(key[1] + std::uint32_t(r) * philox_w1));
+    }
+    iota = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
+  }
+  SH_AVX512 __attribute__((always_inline)) inline void words(std::size_t c, __m512i (&x)[2][4]) const {
+    const __m512i first = _mm512_add_epi64(_mm512_set1_epi64(std::uint32_t(c0[0] + std::uint32_t(c))), iota);
+    for (int h = 0; h < 2; ++h) {
+      x[h][0] = _mm512_add_epi64(first, _mm512_set1_epi64(8 * h));
+      x[h][1] = _mm512_set1_epi64(c0[1]);
+      x[h][2] = _mm512_set1_epi64(c0[2]);
+      x[h][3] = _mm512_set1_epi64(c0[3]);
+    }
+    for (int r = 0; r < 10; ++r)
+      for (int h = 0; h < 2; ++h) round8(x[h][0], x[h][1], x[h][2], x[h][3], m0, m1, k0[r], k1[r]);
+  }
+};
 
 // Values of the 8 words in the low halves of w's lanes, and the mask of those that pass the rectangle
 // test (bit 2 l for lane l: a 32-bit compare of the low halves).
@@ -374,15 +621,7 @@ SH_AVX512 void block_avx512(const core::Philox4x32& rng, std::uint64_t a, std::u
   constexpr int V = 2;  // vectors of 8 counters per iteration (1: 4.5 ns per counter, 4: 4.4, 2: 3.7)
   constexpr std::size_t per = 8 * std::size_t(V);  // counters per iteration
   const Tables32& t = tables32();
-  const auto key = rng.key();
-  const auto c0 = core::Philox4x32::counter(a, b0);
-  const __m512i m0 = _mm512_set1_epi64(philox_m0), m1 = _mm512_set1_epi64(philox_m1);
-  __m512i k0[10], k1[10];
-  for (int r = 0; r < 10; ++r) {
-    k0[r] = _mm512_set1_epi64(std::uint32_t(key[0] + std::uint32_t(r) * philox_w0));
-    k1[r] = _mm512_set1_epi64(std::uint32_t(key[1] + std::uint32_t(r) * philox_w1));
-  }
-  const __m512i iota = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 6, 7);
+  const Philox16 philox(rng, a, b0);
   struct Failed {
     alignas(64) std::uint64_t words[V][4][8];
     std::uint64_t rejected[V];
@@ -406,15 +645,7 @@ SH_AVX512 void block_avx512(const core::Philox4x32& rng, std::uint64_t a, std::u
     const bool partial = c + per > count;
     const std::size_t valid = partial ? count - c : per;
     __m512i x[V][4];
-    const __m512i first = _mm512_add_epi64(_mm512_set1_epi64(std::uint32_t(c0[0] + std::uint32_t(c))), iota);
-    for (int h = 0; h < V; ++h) {
-      x[h][0] = _mm512_add_epi64(first, _mm512_set1_epi64(8 * h));
-      x[h][1] = _mm512_set1_epi64(c0[1]);
-      x[h][2] = _mm512_set1_epi64(c0[2]);
-      x[h][3] = _mm512_set1_epi64(c0[3]);
-    }
-    for (int r = 0; r < 10; ++r)
-      for (int h = 0; h < V; ++h) round8(x[h][0], x[h][1], x[h][2], x[h][3], m0, m1, k0[r], k1[r]);
+    philox.words(c, x);
     double* o = partial ? tail : out + 4 * c;
     Failed& slot = failed[listed];
     std::uint64_t any = 0;
@@ -441,6 +672,104 @@ SH_AVX512 void block_avx512(const core::Philox4x32& rng, std::uint64_t a, std::u
     if (listed == list_cap) finish();  // (after the iteration's values are stored)
   }
   finish();
+}
+// Box-Muller of 16 word pairs (box_muller_lanes.inc with 16 lanes; AVX-512F has FMA).
+namespace bm_avx512 {
+#define BM_FN SH_AVX512 __attribute__((always_inline)) inline
+using VF = __m512;
+using VI = __m512i;
+using VM = __mmask16;
+BM_FN VF fset(float c) {
+  return _mm512_set1_ps(c);
+}
+BM_FN VI iset(int c) {
+  return _mm512_set1_epi32(c);
+}
+BM_FN VF cvt(VI i) {
+  return _mm512_cvtepi32_ps(i);
+}
+BM_FN VI fbits(VF f) {
+  return _mm512_castps_si512(f);
+}
+BM_FN VF bitsf(VI i) {
+  return _mm512_castsi512_ps(i);
+}
+BM_FN VI iadd(VI a, VI b) {
+  return _mm512_add_epi32(a, b);
+}
+BM_FN VI isub(VI a, VI b) {
+  return _mm512_sub_epi32(a, b);
+}
+BM_FN VI iand(VI a, VI b) {
+  return _mm512_and_si512(a, b);
+}
+BM_FN VI ior(VI a, VI b) {
+  return _mm512_or_si512(a, b);
+}
+BM_FN VI ixor(VI a, VI b) {
+  return _mm512_xor_si512(a, b);
+}
+BM_FN VI isrl(VI a, int n) {
+  return _mm512_srli_epi32(a, unsigned(n));
+}
+BM_FN VI isll(VI a, int n) {
+  return _mm512_slli_epi32(a, unsigned(n));
+}
+BM_FN VF fmul(VF a, VF b) {
+  return _mm512_mul_ps(a, b);
+}
+BM_FN VF fsub(VF a, VF b) {
+  return _mm512_sub_ps(a, b);
+}
+BM_FN VF ffma(VF a, VF b, VF c) {
+  return _mm512_fmadd_ps(a, b, c);
+}
+BM_FN VF fsqrt(VF a) {
+  return _mm512_sqrt_ps(a);
+}
+BM_FN VM ge(VF a, VF b) {
+  return _mm512_cmp_ps_mask(a, b, _CMP_GE_OQ);
+}
+BM_FN VM has_bit(VI v, int bit) {
+  return _mm512_test_epi32_mask(v, _mm512_set1_epi32(int(1u << bit)));
+}
+BM_FN VF fsel(VM m, VF a, VF b) {
+  return _mm512_mask_blend_ps(m, b, a);
+}
+BM_FN VI isel(VM m, VI a, VI b) {
+  return _mm512_mask_blend_epi32(m, b, a);
+}
+#include "sh/box_muller_lanes.inc"
+#undef BM_FN
+}  // namespace bm_avx512
+
+// Philox4x32-10 as in block_avx512 (16 counters in split form), the words packed into 32-bit lanes, then
+// the Box-Muller lanes of (w0, w1) and (w2, w3), converted to double and transposed into counter order.
+SH_AVX512 void bm_block_avx512(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0, std::size_t count,
+                               double* out) {
+  constexpr std::size_t per = 16;
+  const Philox16 philox(rng, a, b0);
+  const __m512i low_halves = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+  alignas(64) double tail[4 * per];
+  for (std::size_t c = 0; c < count; c += per) {
+    const bool partial = c + per > count;
+    __m512i x[2][4];
+    philox.words(c, x);
+    __m512i w[4];  // word k of the 16 counters, one per 32-bit lane
+    for (int k = 0; k < 4; ++k) w[k] = _mm512_permutex2var_epi32(x[0][k], low_halves, x[1][k]);
+    __m512 z[4];
+    bm_avx512::box_muller_lanes(w[0], w[1], z[0], z[1]);
+    bm_avx512::box_muller_lanes(w[2], w[3], z[2], z[3]);
+    double* o = partial ? tail : out + 4 * c;
+    for (int h = 0; h < 2; ++h) {
+      __m512d d[4];
+      for (int k = 0; k < 4; ++k)
+        d[k] = _mm512_cvtps_pd(h ? _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(z[k]), 1))
+                                 : _mm512_castps512_ps256(z[k]));
+      store4x8(o + 32 * h, d[0], d[1], d[2], d[3]);
+    }
+    if (partial) std::memcpy(out + 4 * c, tail, sizeof(double) * 4 * (count - c));
+  }
 }
 #undef SH_AVX512
 #pragma GCC diagnostic pop
@@ -501,6 +830,29 @@ void ziggurat_normals(const core::Philox4x32& rng, std::uint64_t a, std::uint64_
 #endif
   (void)isa;
   block_generic(rng, a, b0, count, out);
+}
+
+std::array<double, 4> box_muller_normals(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b) {
+  std::array<double, 4> z{};
+  box_muller4(rng, a, b, z.data());
+  return z;
+}
+
+void box_muller_normals(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0, std::size_t count, double* out,
+                        Isa isa) {
+#if defined(__x86_64__)
+  const bool no_wrap = (b0 & 0xffffffffu) + count <= (std::uint64_t(1) << 32);  // as ziggurat_normals
+  if (isa == Isa::avx512 && no_wrap && isa_available(Isa::avx512)) {
+    bm_block_avx512(rng, a, b0, count, out);
+    return;
+  }
+  if (isa == Isa::avx2 && no_wrap && isa_available(Isa::avx2) && __builtin_cpu_supports("fma")) {
+    bm_block_avx2(rng, a, b0, count, out);
+    return;
+  }
+#endif
+  (void)isa;
+  bm_block_generic(rng, a, b0, count, out);
 }
 
 }  // namespace sh

@@ -1,10 +1,12 @@
 #pragma once
-// Standard normal numbers from Philox words by the ziggurat method (Marsaglia & Tsang, J. Stat.
-// Softw. 5 (2000); 256 layers, double precision), about 5x cheaper than Box-Muller (one log, one sqrt
-// and one sine/cosine per pair), which made the noise 60 % of an SH step at 1024^2 (docs/sh.md, "Noise").
-// Two word sources, selected by -sh_noise_generator (docs/sh.md, "Noise"):
+// Standard normal numbers from Philox words, three ways, selected by -sh_noise_generator (docs/sh.md,
+// "Noise"):
 //
-// philox4x32 (default): core::Philox4x32 (Philox4x32-10), one 32-bit word per normal and a
+// philox4x32_bm (default since 2026-12-24): core::Philox4x32 words through a Box-Muller transform in
+//   single precision with own polynomials and no tables (box_muller_normals, end of this header): with
+//   libm it was ~2.5x the ziggurat's cost per normal, vectorised without tables 0.78x (no gathers, no
+//   rejections; docs/benchmarks.md "The gather-free transform").
+// philox4x32: core::Philox4x32 (Philox4x32-10), one 32-bit word per normal and a
 //   1024-layer ziggurat: 10 bits choose the layer, 1 bit the sign, 21 bits the uniform within the
 //   layer (independent bits, so layer and value are not correlated). Layer widths are held in fixed
 //   point (2^-28) so that a value is an exact integer product and one 64-bit table entry per layer
@@ -13,8 +15,9 @@
 //   (16 counters per vector), an AVX2 kernel (8) or a scalar one, chosen by a runtime CPU check; all do
 //   the same integer operations and the same double operations in the same order, so they give the
 //   same bits (tested).
-// philox4x64 (the original): core::Philox (Philox4x64-10), one 64-bit word per normal (8 layer bits,
-//   1 sign bit, 53 uniform bits).
+// philox4x64 (the original): core::Philox (Philox4x64-10), one 64-bit word per normal and the ziggurat of
+//   Marsaglia & Tsang (J. Stat. Softw. 5 (2000); 256 layers, double precision; 8 layer bits, 1 sign bit,
+//   53 uniform bits).
 //
 // Rejections (1.5 % of the 64-bit words, 0.43 % of the 32-bit ones) take fresh words from the same key and counter (a,
 // b + s 2^52) with a slot s depending on the normal k and the attempt, so every value is a pure function of (seed,
@@ -49,6 +52,20 @@ void ziggurat_normals(const core::Philox4x32& rng, std::uint64_t a, std::uint64_
 inline void ziggurat_normals(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0, std::size_t count,
                              double* out) {
   ziggurat_normals(rng, a, b0, count, out, best_isa());
+}
+
+// Box-Muller without tables (-sh_noise_generator philox4x32_bm): four standard normals for counter (a, b)
+// of the Philox4x32 `rng`, pairs (r cos theta, r sin theta) from words (0, 1) and (2, 3), computed in single
+// precision with own polynomials (gaussian.cpp: every kernel gives the same bits; |z| <= 5.77, largest
+// error against an exact Box-Muller of the same words 9.2e-7). No rejection, no table: 2.8 against the
+// ziggurat's 3.6 ns per counter in the AVX-512 kernel (docs/benchmarks.md).
+std::array<double, 4> box_muller_normals(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b);
+// out[4 j + k] = box_muller_normals(rng, a, b0 + j)[k] for j < count, bit for bit; b0 + count <= 2^52.
+void box_muller_normals(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0, std::size_t count, double* out,
+                        Isa isa);
+inline void box_muller_normals(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0, std::size_t count,
+                               double* out) {
+  box_muller_normals(rng, a, b0, count, out, best_isa());
 }
 
 }  // namespace sh

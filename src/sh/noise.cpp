@@ -8,12 +8,21 @@ namespace sh {
 
 NoiseGenerator parse_noise_generator(const std::string& name) {
   if (name == "philox4x32") return NoiseGenerator::philox4x32;
+  if (name == "philox4x32_bm") return NoiseGenerator::philox4x32_bm;
   if (name == "philox4x64") return NoiseGenerator::philox4x64;
-  throw core::Error("option -sh_noise_generator = '" + name + "': expected philox4x32 or philox4x64");
+  throw core::Error("option -sh_noise_generator = '" + name + "': expected philox4x32, philox4x32_bm or philox4x64");
 }
 
 std::string noise_generator_name(NoiseGenerator g) {
-  return g == NoiseGenerator::philox4x32 ? "philox4x32" : "philox4x64";
+  switch (g) {
+    case NoiseGenerator::philox4x32:
+      return "philox4x32";
+    case NoiseGenerator::philox4x32_bm:
+      return "philox4x32_bm";
+    case NoiseGenerator::philox4x64:
+      break;
+  }
+  return "philox4x64";
 }
 
 namespace {
@@ -40,7 +49,8 @@ void draw_column_noise(const core::Philox& rng, std::uint64_t step, int nx, int 
   if (hermitian) make_hermitian(ny, xi);
 }
 
-void draw_column_noise(const core::Philox4x32& rng, std::uint64_t step, int nx, int ny, int m, Complex* xi, Isa isa) {
+void draw_column_noise(const core::Philox4x32& rng, std::uint64_t step, int nx, int ny, int m, Complex* xi, Isa isa,
+                       Normals normals) {
   const bool hermitian = (m == 0 || 2 * m == nx);
   const int n_end = hermitian ? ny / 2 + 1 : ny;  // canonical modes of this column
   // Counters b0 .. b0 + count - 1 give the modes 0 .. 2 count - 1 in order, as (re, im) pairs of
@@ -48,17 +58,24 @@ void draw_column_noise(const core::Philox4x32& rng, std::uint64_t step, int nx, 
   // Hermitian column's spare normals land in xi too and are overwritten by make_hermitian.
   const std::uint64_t b0 = std::uint64_t(m) * std::uint64_t(ny) / 2;
   const std::size_t count = std::size_t(n_end + 1) / 2;
-  ziggurat_normals(rng, step, b0, count, reinterpret_cast<double*>(xi), isa);
+  if (normals == Normals::box_muller)
+    box_muller_normals(rng, step, b0, count, reinterpret_cast<double*>(xi), isa);
+  else
+    ziggurat_normals(rng, step, b0, count, reinterpret_cast<double*>(xi), isa);
   if (hermitian) make_hermitian(ny, xi);
 }
 
 void draw_columns_noise(const core::Philox4x32& rng, std::uint64_t step, int nx, int ny, int m0, int cols, Complex* xi,
-                        Isa isa) {
+                        Isa isa, Normals normals) {
   // Counter m ny/2 + j gives modes 2j, 2j + 1 of column m, so column m0 + c starts at xi + c ny. A
   // Hermitian column is drawn in full here; make_hermitian overwrites its n > ny/2 half, so the values
   // equal draw_column_noise's.
   const std::uint64_t b0 = std::uint64_t(m0) * std::uint64_t(ny) / 2;
-  ziggurat_normals(rng, step, b0, std::size_t(cols) * std::size_t(ny / 2), reinterpret_cast<double*>(xi), isa);
+  const std::size_t count = std::size_t(cols) * std::size_t(ny / 2);
+  if (normals == Normals::box_muller)
+    box_muller_normals(rng, step, b0, count, reinterpret_cast<double*>(xi), isa);
+  else
+    ziggurat_normals(rng, step, b0, count, reinterpret_cast<double*>(xi), isa);
   for (int c = 0; c < cols; ++c) {
     const int m = m0 + c;
     if (m == 0 || 2 * m == nx) make_hermitian(ny, xi + std::size_t(c) * std::size_t(ny));

@@ -30,9 +30,11 @@ const core::ParamTable& param_table() {
               Range::closed(0, 100))
         .choice("scheme", "etd1", {"etd1", "etd2", "semi_implicit"},
                 "time integrator: exact linear part + OU noise (etd1, etd2) or linear-implicit Euler")
-        .choice("noise_generator", "philox4x32", {"philox4x32", "philox4x64"},
-                "random words of the noise: Philox4x32-10 with a block (SIMD) ziggurat, 32 bits per normal "
-                "(fast), or the original Philox4x64-10, 64 bits per normal (other realisation, same statistics)")
+        .choice("noise_generator", "philox4x32_bm", {"philox4x32_bm", "philox4x32", "philox4x64"},
+                "normals of the noise: Philox4x32-10 words through a table-free single-precision Box-Muller "
+                "(philox4x32_bm, the fastest); the same words through a block (SIMD) ziggurat, 32 bits per "
+                "normal (philox4x32, the default until 2026-12-24); or the original Philox4x64-10, 64 bits per "
+                "normal (other realisations, same statistics)")
         .boolean("dealias", false, "2/3-rule truncation of the cubic term (a check; the paper has none)")
         .integer("transient_steps", 8000, "steps", "steps before averaging starts", Range::closed(0, 1e12))
         .restartable()

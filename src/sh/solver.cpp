@@ -334,8 +334,10 @@ void Solver::update(const StepState& st, int ml, const Complex* nl) {
   const Complex* xi = m_xi.data() + std::size_t(ml % chunk) * std::size_t(ny);
   if (m_noisy && ml % chunk == 0) {
     const int cols = std::min(chunk, m_fft.cols() - ml);
-    if (m_set.noise_generator == NoiseGenerator::philox4x32)
-      draw_columns_noise(m_noise_rng32, std::uint64_t(m_step), nx, ny, m, cols, m_xi.data(), isa);
+    if (m_set.noise_generator != NoiseGenerator::philox4x64)
+      draw_columns_noise(
+          m_noise_rng32, std::uint64_t(m_step), nx, ny, m, cols, m_xi.data(), isa,
+          m_set.noise_generator == NoiseGenerator::philox4x32_bm ? Normals::box_muller : Normals::ziggurat);
     else
       for (int c = 0; c < cols; ++c)
         draw_column_noise(m_noise_rng, std::uint64_t(m_step), nx, ny, m + c, m_xi.data() + std::size_t(c) * ny);

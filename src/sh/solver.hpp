@@ -31,7 +31,7 @@ struct SolverSettings {
   Scheme scheme = Scheme::etd1;
   bool dealias = false;  // 2/3 rule on the cubic term (a check; the paper's scheme has none)
   std::uint64_t seed = 1;
-  NoiseGenerator noise_generator = NoiseGenerator::philox4x32;  // word source of the noise (sh/noise.hpp)
+  NoiseGenerator noise_generator = NoiseGenerator::philox4x32_bm;  // normals of the noise (sh/noise.hpp)
   Isa isa = best_isa();  // SIMD kernels of the noise and the update (all give the same bits; tests set it)
   // Above this local spectrum size (bytes) the update is fused with the forward transform (Solver::step;
   // the same bits either way; tests set 0 or SIZE_MAX to compare the two).

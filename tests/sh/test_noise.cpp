@@ -24,7 +24,7 @@ using sh::Scheme;
 
 namespace {
 
-// One column of noise from either generator (the two -sh_noise_generator choices).
+// One column of noise from each generator (the three -sh_noise_generator choices).
 struct ColumnSource {
   sh::NoiseGenerator gen;
   core::Philox rng64;
@@ -32,14 +32,16 @@ struct ColumnSource {
   ColumnSource(sh::NoiseGenerator g, std::uint64_t seed)
       : gen(g), rng64(seed, core::Stream::sh_noise), rng32(seed, core::Stream::sh_noise) {}
   void operator()(std::uint64_t step, int nx, int ny, int m, Complex* xi) const {
-    if (gen == sh::NoiseGenerator::philox4x32)
-      sh::draw_column_noise(rng32, step, nx, ny, m, xi);
-    else
+    if (gen == sh::NoiseGenerator::philox4x64)
       sh::draw_column_noise(rng64, step, nx, ny, m, xi);
+    else
+      sh::draw_column_noise(rng32, step, nx, ny, m, xi, sh::best_isa(),
+                            gen == sh::NoiseGenerator::philox4x32_bm ? sh::Normals::box_muller : sh::Normals::ziggurat);
   }
 };
 
-const sh::NoiseGenerator generators[] = {sh::NoiseGenerator::philox4x32, sh::NoiseGenerator::philox4x64};
+const sh::NoiseGenerator generators[] = {sh::NoiseGenerator::philox4x32, sh::NoiseGenerator::philox4x32_bm,
+                                         sh::NoiseGenerator::philox4x64};
 
 // Structure, variances and keying of the columns of an nx x ny grid from one generator.
 void columns_have_the_structure_of_a_real_fields_dft(const ColumnSource& draw, int nx, int ny) {
@@ -307,19 +309,19 @@ TEST(ShNoise, Philox4x32IsRandom123WithTheDocumentedKeyAndCounter) {
   EXPECT_THROW(core::Philox4x32(std::uint64_t(1) << 53, core::Stream::sh_noise), core::Error);
 }
 
-TEST(ShNoise, BlockKernelsEqualTheScalarReferenceBitForBit) {
-  // Every kernel this CPU runs (generic, AVX2, AVX-512) gives, for every counter of a block, exactly the
-  // normals of the one-counter scalar reference: block starts and lengths that are and are not
-  // multiples of the SIMD widths (8, 16), a block crossing 2^32 in the low counter word (handled by
-  // the generic path), a high counter word != 0, and 10^5 counters so that thousands of words take
-  // the rejection path (also through the AVX-512 kernel's deferred list, flushed every 8 iterations
-  // that have a failed word).
+// Every kernel this CPU runs (generic, AVX2, AVX-512) gives, for every counter of a block, exactly the
+// normals of the one-counter scalar reference: block starts and lengths that are and are not
+// multiples of the SIMD widths (8, 16), a block crossing 2^32 in the low counter word (handled by
+// the generic path), a high counter word != 0, and 10^5 counters. Returns the number of values beyond
+// |z| = 3.654 (the ziggurat's tail branch).
+template <class Block, class One>
+long kernels_equal_the_scalar_reference(const Block& block, const One& one) {
   const core::Philox4x32 rng(21, core::Stream::sh_noise);
-  struct Block {
+  struct Range {
     std::uint64_t b0;
     std::size_t count;
   };
-  const Block blocks[] = {{0, 1},
+  const Range blocks[] = {{0, 1},
                           {3, 7},
                           {5, 8},
                           {17, 15},
@@ -330,28 +332,71 @@ TEST(ShNoise, BlockKernelsEqualTheScalarReferenceBitForBit) {
                           {(std::uint64_t(1) << 32) - 5, 12},
                           {(std::uint64_t(1) << 40) + 3, 33}};
   int tested = 0;
+  long tail = 0;
   for (const sh::Isa isa : {sh::Isa::generic, sh::Isa::avx2, sh::Isa::avx512}) {
     if (!sh::isa_available(isa)) {
       std::printf("kernel %s: not available on this CPU, not tested\n", sh::isa_name(isa).c_str());
       continue;
     }
     ++tested;
-    long tail = 0;
-    for (const Block& blk : blocks) {
+    for (const Range& blk : blocks) {
       const std::uint64_t step = 77 + blk.count;
       std::vector<double> got(4 * blk.count), want(4 * blk.count);
-      sh::ziggurat_normals(rng, step, blk.b0, blk.count, got.data(), isa);
+      block(rng, step, blk.b0, blk.count, got.data(), isa);
       for (std::size_t j = 0; j < blk.count; ++j) {
-        const auto z = sh::ziggurat_normals(rng, step, blk.b0 + j);
+        const auto z = one(rng, step, blk.b0 + j);
         for (int k = 0; k < 4; ++k) want[4 * j + k] = z[k];
       }
       for (double v : want) tail += std::fabs(v) > 3.6541528853610088;
       EXPECT_EQ(std::memcmp(got.data(), want.data(), sizeof(double) * want.size()), 0)
           << sh::isa_name(isa) << " b0 " << blk.b0 << " count " << blk.count;
     }
-    EXPECT_GT(tail, 10);  // the tail branch (and so the rejection path) was exercised
   }
   std::printf("%d kernels tested; solver uses %s\n", tested, sh::isa_name(sh::best_isa()).c_str());
+  return tail;
+}
+
+TEST(ShNoise, BlockKernelsEqualTheScalarReferenceBitForBit) {
+  // The ziggurat; thousands of words take the rejection path (also through the AVX-512 kernel's
+  // deferred list, flushed every 8 iterations that have a failed word).
+  const long tail = kernels_equal_the_scalar_reference(
+      [](const core::Philox4x32& r, std::uint64_t a, std::uint64_t b0, std::size_t n, double* out, sh::Isa isa) {
+        sh::ziggurat_normals(r, a, b0, n, out, isa);
+      },
+      [](const core::Philox4x32& r, std::uint64_t a, std::uint64_t b) { return sh::ziggurat_normals(r, a, b); });
+  EXPECT_GT(tail, 10);  // the tail branch (and so the rejection path) was exercised
+}
+
+TEST(ShNoise, BoxMullerKernelsEqualTheScalarReferenceBitForBit) {
+  // The table-free Box-Muller (philox4x32_bm): single-precision polynomials, FMA in every kernel.
+  kernels_equal_the_scalar_reference(
+      [](const core::Philox4x32& r, std::uint64_t a, std::uint64_t b0, std::size_t n, double* out, sh::Isa isa) {
+        sh::box_muller_normals(r, a, b0, n, out, isa);
+      },
+      [](const core::Philox4x32& r, std::uint64_t a, std::uint64_t b) { return sh::box_muller_normals(r, a, b); });
+}
+
+TEST(ShNoise, BoxMullerIsBoxMullerOfItsWords) {
+  // Against an independent double-precision Box-Muller of the same Philox words (libm log, sqrt, cos,
+  // sin): z = sqrt(-2 ln U) (cos, sin)(2 pi V), U = (floor(w0 / 2^8) + 1) 2^-24, V = floor(w1 / 2^8) 2^-24
+  // (the quadrant's two bits and the fraction's 22 are the top 24 bits of w1), likewise (w2, w3).
+  // Tolerance 2e-6: single precision at |z| <= 5.8 rounds to 3.5e-7 per operation, a dozen of them
+  // (measured 9.2e-7); a wrong coefficient, quadrant or sign is off by >= 1e-4.
+  const core::Philox4x32 rng(3, core::Stream::sh_noise);
+  double worst = 0, largest = 0;
+  for (std::uint64_t b = 0; b < 400000; ++b) {
+    const auto w = rng.bits(11, b);
+    const auto z = sh::box_muller_normals(rng, 11, b);
+    for (int p = 0; p < 2; ++p) {
+      const double u = (double(w[2 * p] >> 8) + 1) * 0x1.0p-24, v = double(w[2 * p + 1] >> 8) * 0x1.0p-24;
+      const double r = std::sqrt(-2 * std::log(u)), th = 2 * core::pi * v;
+      worst = std::max({worst, std::fabs(z[2 * p] - r * std::cos(th)), std::fabs(z[2 * p + 1] - r * std::sin(th))});
+      largest = std::max(largest, r);
+    }
+  }
+  EXPECT_LT(worst, 2e-6);
+  EXPECT_GT(largest, 5.0);   // the far tail was reached (P(r > 5) = 3.7e-6 per pair, 8e5 pairs)
+  EXPECT_LT(largest, 5.78);  // sqrt(2 ln 2^24) = 5.768
 }
 
 TEST(ShNoise, ManyColumnsAtOnceEqualColumnByColumn) {
@@ -378,7 +423,7 @@ TEST(ShNoise, ManyColumnsAtOnceEqualColumnByColumn) {
 
 TEST(ShNoise, SolverGivesTheSameBitsWithEveryKernel) {
   // The whole noisy step (noise kernel and update kernel) with each instruction set this CPU has:
-  // every scheme, de-aliasing, both generators, and spectral columns of n_y/2 + 1 = 22, 9 and 11 modes
+  // every scheme, de-aliasing, all three generators, and spectral columns of n_y/2 + 1 = 22, 9 and 11 modes
   // (the vector kernels' tails of 2, 1 and 3 modes: the AVX2 pair and scalar tails, the AVX-512 masks).
   struct Case {
     sh::Scheme scheme;
@@ -391,7 +436,9 @@ TEST(ShNoise, SolverGivesTheSameBitsWithEveryKernel) {
                         {Scheme::semi_implicit, false, sh::NoiseGenerator::philox4x32, shtest::two_wavelengths()},
                         {Scheme::etd1, true, sh::NoiseGenerator::philox4x32, shtest::grid(24, 16, 8.0, 6.0)},
                         {Scheme::etd2, false, sh::NoiseGenerator::philox4x64, shtest::grid(24, 16, 8.0, 6.0)},
-                        {Scheme::etd1, false, sh::NoiseGenerator::philox4x32, shtest::grid(14, 20, 5.0, 7.0)}};
+                        {Scheme::etd1, false, sh::NoiseGenerator::philox4x32, shtest::grid(14, 20, 5.0, 7.0)},
+                        {Scheme::etd1, false, sh::NoiseGenerator::philox4x32_bm, shtest::grid(14, 20, 5.0, 7.0)},
+                        {Scheme::etd2, true, sh::NoiseGenerator::philox4x32_bm, shtest::two_wavelengths()}};
   for (const Case& c : cases) {
     auto set = shtest::settings(c.grid, 0.15, 1.2e-2, 0.5, c.scheme, 9);
     set.dealias = c.dealias;
@@ -427,7 +474,7 @@ TEST(ShNoise, SolverGivesTheSameBitsWithEveryKernel) {
 TEST(ShNoise, FusedUpdateGivesTheSameBits) {
   // The update fused into the forward transform (each column of N updated while in cache; the default
   // above 256 KiB of local spectrum) against N stored first: every scheme (etd2's stored N_prev across
-  // steps, its etd1 first step), both generators, an odd column count (the last block of 8 partial).
+  // steps, its etd1 first step), all three generators, an odd column count (the last block of 8 partial).
   struct Case {
     sh::Scheme scheme;
     sh::NoiseGenerator gen;
@@ -436,7 +483,8 @@ TEST(ShNoise, FusedUpdateGivesTheSameBits) {
   const Case cases[] = {{Scheme::etd1, sh::NoiseGenerator::philox4x32, shtest::two_wavelengths()},
                         {Scheme::etd2, sh::NoiseGenerator::philox4x32, shtest::two_wavelengths()},
                         {Scheme::semi_implicit, sh::NoiseGenerator::philox4x32, shtest::grid(24, 16, 8.0, 6.0)},
-                        {Scheme::etd2, sh::NoiseGenerator::philox4x64, shtest::grid(14, 20, 5.0, 7.0)}};
+                        {Scheme::etd2, sh::NoiseGenerator::philox4x64, shtest::grid(14, 20, 5.0, 7.0)},
+                        {Scheme::etd1, sh::NoiseGenerator::philox4x32_bm, shtest::grid(14, 20, 5.0, 7.0)}};
   for (const Case& c : cases) {
     auto set = shtest::settings(c.grid, 0.15, 1.2e-2, 0.5, c.scheme, 9);
     set.noise_generator = c.gen;
@@ -456,18 +504,18 @@ TEST(ShNoise, FusedUpdateGivesTheSameBits) {
   }
 }
 
-TEST(ShNoise, Philox4x32NormalsAreStandardNormal) {
-  // The default generator (32 bits per normal), 10^7 draws through the block kernel the solver uses:
-  // moments up to the 6th, histogram, the tails beyond r, 4 and 4.5 on each side (expected 1.3e3,
-  // 317 and 34 counts each), and no correlation between the four normals of a counter or between the
-  // same normal of neighbouring counters (4 / sqrt(pairs)).
+// 10^7 draws through the block kernel the solver uses: moments up to the 6th, histogram, the tails
+// beyond r, 4 and 4.5 on each side (expected 1.3e3, 317 and 34 counts each), and no correlation between
+// the four normals of a counter or between the same normal of neighbouring counters (4 / sqrt(pairs)).
+template <class Block>
+void block_normals_are_standard_normal(const Block& draw) {
   const core::Philox4x32 rng(13, core::Stream::sh_noise);
   const std::size_t block = 4096, blocks = 611;  // 2.5e6 counters
   std::vector<double> z(4 * block);
   NormalSample sample;
   double within = 0, across = 0, pairs_within = 0, pairs_across = 0;
   for (std::size_t b = 0; b < blocks; ++b) {
-    sh::ziggurat_normals(rng, 7, b * block, block, z.data());
+    draw(rng, 7, b * block, block, z.data());
     for (std::size_t j = 0; j < block; ++j)
       for (int k = 0; k < 4; ++k) {
         const double v = z[4 * j + k];
@@ -486,6 +534,19 @@ TEST(ShNoise, Philox4x32NormalsAreStandardNormal) {
   sample.check(true);
   EXPECT_NEAR(within / pairs_within, 0.0, 4 / std::sqrt(pairs_within));
   EXPECT_NEAR(across / pairs_across, 0.0, 4 / std::sqrt(pairs_across));
+}
+
+TEST(ShNoise, Philox4x32NormalsAreStandardNormal) {
+  // The default generator (32 bits per normal, ziggurat).
+  block_normals_are_standard_normal([](const core::Philox4x32& r, std::uint64_t a, std::uint64_t b0, std::size_t n,
+                                       double* out) { sh::ziggurat_normals(r, a, b0, n, out); });
+}
+
+TEST(ShNoise, BoxMullerNormalsAreStandardNormal) {
+  // philox4x32_bm; its pairs share a radius, so the within-counter correlation test also checks that
+  // cos and sin of a pair are uncorrelated (they are: E[r^2 cos sin] = 0).
+  block_normals_are_standard_normal([](const core::Philox4x32& r, std::uint64_t a, std::uint64_t b0, std::size_t n,
+                                       double* out) { sh::box_muller_normals(r, a, b0, n, out); });
 }
 
 TEST(ShNoise, ModeResolvedSpectrumAndTimeCorrelation) {

@@ -1,4 +1,4 @@
-// 1 rank = 2 ranks, bit for bit, for the whole solver (noise of both generators, every scheme,
+// 1 rank = 2 ranks, bit for bit, for the whole solver (noise of all three generators, every scheme,
 // de-aliasing).
 #include <gtest/gtest.h>
 
@@ -42,7 +42,9 @@ TEST(ShRanks, OneRankEqualsAllRanksBitForBit) {
                         // the fused update (the default above 256 KiB of local spectrum) on the ranks'
                         // transpose path against the stored-N path on one rank
                         {sh::Scheme::etd1, false, shtest::grid(24, 18, 8.0, 6.0), sh::NoiseGenerator::philox4x32, true},
-                        {sh::Scheme::etd2, false, shtest::two_wavelengths(), sh::NoiseGenerator::philox4x32, true}};
+                        {sh::Scheme::etd2, false, shtest::two_wavelengths(), sh::NoiseGenerator::philox4x32, true},
+                        // the table-free Box-Muller (-sh_noise_generator philox4x32_bm)
+                        {sh::Scheme::etd1, false, shtest::grid(24, 18, 8.0, 6.0), sh::NoiseGenerator::philox4x32_bm}};
   for (const Case& c : cases) {
     auto set = shtest::settings(c.grid, 0.15, 1.2e-2, 0.5, c.scheme, 9);
     set.dealias = c.dealias;
