@@ -673,6 +673,7 @@ SH_AVX512 void block_avx512(const core::Philox4x32& rng, std::uint64_t a, std::u
   }
   finish();
 }
+
 // Box-Muller of 16 word pairs (box_muller_lanes.inc with 16 lanes; AVX-512F has FMA).
 namespace bm_avx512 {
 #define BM_FN SH_AVX512 __attribute__((always_inline)) inline
