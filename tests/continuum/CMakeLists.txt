@@ -58,6 +58,12 @@ add_test(NAME continuum.saturated_stripes
                  saturated_stripes)
 set_tests_properties(continuum.saturated_stripes PROPERTIES LABELS regression TIMEOUT 600 ENVIRONMENT "${SHAKER_MPI_ENV}")
 
+# The onset that the MD's restitution law brings at f* = 0.25: a seeded 32 sigma mode decays at Gamma =
+# 2.05 and grows at 2.15 (docs/continuum.md "Neutral curves with the MD's law"; ~40 s).
+add_test(NAME continuum.law_onset
+         COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/law_onset.py $<TARGET_FILE:shaker-continuum> law_onset)
+set_tests_properties(continuum.law_onset PROPERTIES LABELS regression TIMEOUT 900 ENVIRONMENT "${SHAKER_MPI_ENV}")
+
 # Hard cases (validation label, -DSHAKER_VALIDATION=ON): 500 cycles of the uniform column at
 # Gamma = 1.7, 2.2, 3.0 x f* = 0.25, 0.4174, 0.6, and a 3-D 12 x 12 layer at Gamma = 3.0.
 if(SHAKER_VALIDATION)
