@@ -537,13 +537,13 @@ void block_normals_are_standard_normal(const Block& draw) {
 }
 
 TEST(ShNoise, Philox4x32NormalsAreStandardNormal) {
-  // The default generator (32 bits per normal, ziggurat).
+  // The former default generator (philox4x32: 32 bits per normal, ziggurat).
   block_normals_are_standard_normal([](const core::Philox4x32& r, std::uint64_t a, std::uint64_t b0, std::size_t n,
                                        double* out) { sh::ziggurat_normals(r, a, b0, n, out); });
 }
 
 TEST(ShNoise, BoxMullerNormalsAreStandardNormal) {
-  // philox4x32_bm; its pairs share a radius, so the within-counter correlation test also checks that
+  // philox4x32_bm, the default; its pairs share a radius, so the within-counter correlation test also checks that
   // cos and sin of a pair are uncorrelated (they are: E[r^2 cos sin] = 0).
   block_normals_are_standard_normal([](const core::Philox4x32& r, std::uint64_t a, std::uint64_t b0, std::size_t n,
                                        double* out) { sh::box_muller_normals(r, a, b0, n, out); });
