@@ -815,22 +815,35 @@ std::array<double, 4> ziggurat_normals(const core::Philox4x32& rng, std::uint64_
   return z;
 }
 
+namespace {
+
+using BlockKernel = void (*)(const core::Philox4x32&, std::uint64_t, std::uint64_t, std::size_t, double*);
+
+// The kernel of `isa` where this CPU runs it (AVX2 kernels that need FMA: `avx2_fma`) and the block does
+// not wrap the low counter word (the SIMD kernels keep the high word fixed within a call); else the
+// scalar one.
+void run_block(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0, std::size_t count, double* out, Isa isa,
+               BlockKernel avx512, BlockKernel avx2, bool avx2_fma, BlockKernel generic) {
+#if defined(__x86_64__)
+  const bool no_wrap = (b0 & 0xffffffffu) + count <= (std::uint64_t(1) << 32);
+  if (isa == Isa::avx512 && no_wrap && isa_available(Isa::avx512)) return avx512(rng, a, b0, count, out);
+  if (isa == Isa::avx2 && no_wrap && isa_available(Isa::avx2) && (!avx2_fma || __builtin_cpu_supports("fma")))
+    return avx2(rng, a, b0, count, out);
+#else
+  (void)isa, (void)avx512, (void)avx2, (void)avx2_fma;
+#endif
+  generic(rng, a, b0, count, out);
+}
+
+}  // namespace
+
 void ziggurat_normals(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0, std::size_t count, double* out,
                       Isa isa) {
 #if defined(__x86_64__)
-  // The SIMD kernel keeps the high counter word fixed within a call.
-  const bool no_wrap = (b0 & 0xffffffffu) + count <= (std::uint64_t(1) << 32);
-  if (isa == Isa::avx512 && no_wrap && isa_available(Isa::avx512)) {
-    block_avx512(rng, a, b0, count, out);
-    return;
-  }
-  if (isa == Isa::avx2 && no_wrap && isa_available(Isa::avx2)) {
-    block_avx2(rng, a, b0, count, out);
-    return;
-  }
+  run_block(rng, a, b0, count, out, isa, block_avx512, block_avx2, false, block_generic);
+#else
+  run_block(rng, a, b0, count, out, isa, nullptr, nullptr, false, block_generic);
 #endif
-  (void)isa;
-  block_generic(rng, a, b0, count, out);
 }
 
 std::array<double, 4> box_muller_normals(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b) {
@@ -842,18 +855,10 @@ std::array<double, 4> box_muller_normals(const core::Philox4x32& rng, std::uint6
 void box_muller_normals(const core::Philox4x32& rng, std::uint64_t a, std::uint64_t b0, std::size_t count, double* out,
                         Isa isa) {
 #if defined(__x86_64__)
-  const bool no_wrap = (b0 & 0xffffffffu) + count <= (std::uint64_t(1) << 32);  // as ziggurat_normals
-  if (isa == Isa::avx512 && no_wrap && isa_available(Isa::avx512)) {
-    bm_block_avx512(rng, a, b0, count, out);
-    return;
-  }
-  if (isa == Isa::avx2 && no_wrap && isa_available(Isa::avx2) && __builtin_cpu_supports("fma")) {
-    bm_block_avx2(rng, a, b0, count, out);
-    return;
-  }
+  run_block(rng, a, b0, count, out, isa, bm_block_avx512, bm_block_avx2, true, bm_block_generic);
+#else
+  run_block(rng, a, b0, count, out, isa, nullptr, nullptr, true, bm_block_generic);
 #endif
-  (void)isa;
-  bm_block_generic(rng, a, b0, count, out);
 }
 
 }  // namespace sh

@@ -27,6 +27,16 @@ std::string noise_generator_name(NoiseGenerator g) {
 
 namespace {
 
+// Normals of counters b0 .. b0 + count - 1 by the chosen transform.
+void normals_block(const core::Philox4x32& rng, std::uint64_t step, std::uint64_t b0, std::size_t count, Complex* xi,
+                   Isa isa, Normals normals) {
+  double* out = reinterpret_cast<double*>(xi);
+  if (normals == Normals::box_muller)
+    box_muller_normals(rng, step, b0, count, out, isa);
+  else
+    ziggurat_normals(rng, step, b0, count, out, isa);
+}
+
 // The Hermitian columns: self-conjugate modes real with the full variance, the rest conjugates.
 void make_hermitian(int ny, Complex* xi) {
   static const double root2 = std::sqrt(2.0);
@@ -58,10 +68,7 @@ void draw_column_noise(const core::Philox4x32& rng, std::uint64_t step, int nx, 
   // Hermitian column's spare normals land in xi too and are overwritten by make_hermitian.
   const std::uint64_t b0 = std::uint64_t(m) * std::uint64_t(ny) / 2;
   const std::size_t count = std::size_t(n_end + 1) / 2;
-  if (normals == Normals::box_muller)
-    box_muller_normals(rng, step, b0, count, reinterpret_cast<double*>(xi), isa);
-  else
-    ziggurat_normals(rng, step, b0, count, reinterpret_cast<double*>(xi), isa);
+  normals_block(rng, step, b0, count, xi, isa, normals);
   if (hermitian) make_hermitian(ny, xi);
 }
 
@@ -71,11 +78,7 @@ void draw_columns_noise(const core::Philox4x32& rng, std::uint64_t step, int nx,
   // Hermitian column is drawn in full here; make_hermitian overwrites its n > ny/2 half, so the values
   // equal draw_column_noise's.
   const std::uint64_t b0 = std::uint64_t(m0) * std::uint64_t(ny) / 2;
-  const std::size_t count = std::size_t(cols) * std::size_t(ny / 2);
-  if (normals == Normals::box_muller)
-    box_muller_normals(rng, step, b0, count, reinterpret_cast<double*>(xi), isa);
-  else
-    ziggurat_normals(rng, step, b0, count, reinterpret_cast<double*>(xi), isa);
+  normals_block(rng, step, b0, std::size_t(cols) * std::size_t(ny / 2), xi, isa, normals);
   for (int c = 0; c < cols; ++c) {
     const int m = m0 + c;
     if (m == 0 || 2 * m == nx) make_hermitian(ny, xi + std::size_t(c) * std::size_t(ny));

@@ -378,8 +378,8 @@ TEST(ShNoise, BoxMullerKernelsEqualTheScalarReferenceBitForBit) {
 
 TEST(ShNoise, BoxMullerIsBoxMullerOfItsWords) {
   // Against an independent double-precision Box-Muller of the same Philox words (libm log, sqrt, cos,
-  // sin): z = sqrt(-2 ln U) (cos, sin)(2 pi V), U = (floor(w0 / 2^8) + 1) 2^-24, V = floor(w1 / 2^8) 2^-24
-  // (the quadrant's two bits and the fraction's 22 are the top 24 bits of w1), likewise (w2, w3).
+  // sin): z = sqrt(-2 ln U) (cos, sin)(2 pi V), U = (floor(w0 / 2^8) + 1) 2^-24, V = floor(w1 / 2^6) 2^-26
+  // (the quadrant's two bits and the fraction's 24 are the top 26 bits of w1), likewise (w2, w3).
   // Tolerance 2e-6: single precision at |z| <= 5.8 rounds to 3.5e-7 per operation, a dozen of them
   // (measured 9.2e-7); a wrong coefficient, quadrant or sign is off by >= 1e-4.
   const core::Philox4x32 rng(3, core::Stream::sh_noise);
@@ -388,7 +388,7 @@ TEST(ShNoise, BoxMullerIsBoxMullerOfItsWords) {
     const auto w = rng.bits(11, b);
     const auto z = sh::box_muller_normals(rng, 11, b);
     for (int p = 0; p < 2; ++p) {
-      const double u = (double(w[2 * p] >> 8) + 1) * 0x1.0p-24, v = double(w[2 * p + 1] >> 8) * 0x1.0p-24;
+      const double u = (double(w[2 * p] >> 8) + 1) * 0x1.0p-24, v = double(w[2 * p + 1] >> 6) * 0x1.0p-26;
       const double r = std::sqrt(-2 * std::log(u)), th = 2 * core::pi * v;
       worst = std::max({worst, std::fabs(z[2 * p] - r * std::cos(th)), std::fabs(z[2 * p + 1] - r * std::sin(th))});
       largest = std::max(largest, r);
