@@ -47,6 +47,9 @@ set_tests_properties(continuum.onset_tool PROPERTIES LABELS unit)
 # tools/onset_compare.py (MD and continuum onset curves from the kept CSVs) on synthetic CSVs.
 add_test(NAME continuum.onset_compare_tool COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_onset_compare.py)
 set_tests_properties(continuum.onset_compare_tool PROPERTIES LABELS unit)
+# tools/onset_map.py (Gamma_c against f* from MD scans and continuum neutral curves) on synthetic CSVs.
+add_test(NAME continuum.onset_map_tool COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_onset_map.py)
+set_tests_properties(continuum.onset_map_tool PROPERTIES LABELS unit)
 # tools/continuum_mode_rates.py (growth rates of a seeded mode) on synthetic runs with known rates.
 add_test(NAME continuum.mode_rates_tool COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_continuum_mode_rates.py)
 set_tests_properties(continuum.mode_rates_tool PROPERTIES LABELS unit)
