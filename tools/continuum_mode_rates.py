@@ -50,6 +50,7 @@ def rate_of(path, first=5):
         seed = float(c["cont_initial_noise"]) if "cont_initial_noise" in c else float("nan")
         fstar = float(c["fstar"]) if "fstar" in c else -1.0  # -1: not in the file (groups and sorts)
         dz = float(c["cont_dz"]) if "cont_dz" in c else -1.0
+        dx = float(c["cont_dx"]) if "cont_dx" in c else 2.0  # the option's default (older files lack it)
         cyc, p = continuum_onset.mode_power(f, lx / m)  # the x-mode m, power of the unnormalised DFT
         nx = f["fields/zcm/" + next(iter(f["fields/zcm"]))].shape[1]
     p = p / float(nx) ** 2  # in sigma^2: the mean square of the mode's share of z_cm
@@ -59,27 +60,32 @@ def rate_of(path, first=5):
     logp = np.log(np.maximum(p[sel], 1e-300))
     s = float(np.polyfit(cyc[sel], logp, 1)[0])
     steps = np.diff(logp) / np.diff(cyc[sel])
-    return {"gamma": gamma, "nu_transport": nu_t, "fstar": fstar, "dz": dz, "seed": seed, "lx": lx, "mode": m, "wavelength": lx / m, "rate": s,
+    return {"gamma": gamma, "nu_transport": nu_t, "fstar": fstar, "dz": dz, "dx": dx, "seed": seed, "lx": lx, "mode": m, "wavelength": lx / m, "rate": s,
             "rate_min": float(steps.min()), "rate_max": float(steps.max()), "power_last": float(p[-1]),
             "run": os.path.dirname(os.path.abspath(path))}
 
 
-def neutral_curve(rows):
-    """Neutral Gamma of each (cap, f*, dz, wavelength) and the lowest one of each (cap, f*, dz).
+def group(r):
+    """What a neutral curve is drawn for: the dense-transport cap, f*, dz and dx of the runs."""
+    return (r["nu_transport"], r["fstar"], r["dz"], r["dx"])
 
-    Returns (curve, critical): curve rows {nu_transport, fstar, dz, wavelength, gamma_n, below, above}
+
+def neutral_curve(rows):
+    """Neutral Gamma of each (cap, f*, dz, dx, wavelength) and the lowest one of each (cap, f*, dz, dx).
+
+    Returns (curve, critical): curve rows {nu_transport, fstar, dz, dx, wavelength, gamma_n, below, above}
     with gamma_n the interpolated zero of the rate (None when the runs do not bracket it; below/above the
     bracketing Gammas, or the range run), critical rows the same for the lowest gamma_n of each group."""
     groups = {}
     for r in rows:
-        key = (r["nu_transport"], r["fstar"], r["dz"], round(r["wavelength"], 9))
+        key = group(r) + (round(r["wavelength"], 9),)
         groups.setdefault(key, []).append(r)
     curve = []
     for key, rs in sorted(groups.items()):
         rs = sorted(rs, key=lambda r: r["gamma"])
         g = [r["gamma"] for r in rs]
         s = [r["rate"] for r in rs]
-        row = {"nu_transport": key[0], "fstar": key[1], "dz": key[2], "wavelength": key[3], "gamma_n": None,
+        row = {"nu_transport": key[0], "fstar": key[1], "dz": key[2], "dx": key[3], "wavelength": key[4], "gamma_n": None,
                "below": g[0], "above": g[-1], "bracketed": False}
         for i in range(len(rs) - 1):
             if s[i] < 0 <= s[i + 1]:
@@ -93,14 +99,14 @@ def neutral_curve(rows):
     for row in curve:
         if row["gamma_n"] is None:
             continue
-        key = (row["nu_transport"], row["fstar"], row["dz"])
+        key = group(row)
         if key not in critical or row["gamma_n"] < critical[key]["gamma_n"]:
             critical[key] = row
     # A wavelength that grows at every Gamma run from at or below Gamma_c has its neutral Gamma lower
     # still, unmeasured: then Gamma_c is an upper bound only.
     for key, c in critical.items():
         c["unbracketed_growing"] = [r["wavelength"] for r in curve
-                                    if (r["nu_transport"], r["fstar"], r["dz"]) == key and not r["bracketed"]
+                                    if group(r) == key and not r["bracketed"]
                                     and r["kind"] == "all growing" and r["below"] <= c["gamma_n"]]
     return curve, [critical[k] for k in sorted(critical)]
 
@@ -122,12 +128,12 @@ def main(argv=None):
             print(f"skipped {d}: no results.h5", file=sys.stderr)
             continue
         rows.append(rate_of(path, a.first))
-    rows.sort(key=lambda r: (r["nu_transport"], r["fstar"], r["dz"], r["gamma"], r["wavelength"]))
-    print("| nu_t | f* | dz | Gamma | seed | L_x | mode | wavelength (sigma) | rate /cycle | one-cycle rates | "
+    rows.sort(key=lambda r: group(r) + (r["gamma"], r["wavelength"]))
+    print("| nu_t | f* | dz | dx | Gamma | seed | L_x | mode | wavelength (sigma) | rate /cycle | one-cycle rates | "
           "power (last) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r['nu_transport']:g} | {r['fstar']:g} | {r['dz']:g} | {r['gamma']:.3f} | {r['seed']:g} | "
+        print(f"| {r['nu_transport']:g} | {r['fstar']:g} | {r['dz']:g} | {r['dx']:g} | {r['gamma']:.3f} | {r['seed']:g} | "
               f"{r['lx']:g} | {r['mode']} | "
               f"{r['wavelength']:.2f} | {r['rate']:+.3f} | "
               f"{r['rate_min']:+.2f} … {r['rate_max']:+.2f} | {r['power_last']:.2e} |")
@@ -135,7 +141,7 @@ def main(argv=None):
         with open(a.csv, "w", newline="") as f:
             for n in a.note:
                 f.write(f"# {n}\n")
-            w = csv.DictWriter(f, fieldnames=["nu_transport", "fstar", "dz", "gamma", "seed", "lx", "mode", "wavelength",
+            w = csv.DictWriter(f, fieldnames=["nu_transport", "fstar", "dz", "dx", "gamma", "seed", "lx", "mode", "wavelength",
                                               "rate", "rate_min", "rate_max", "power_last"])
             w.writeheader()
             for r in rows:
@@ -143,15 +149,15 @@ def main(argv=None):
     if a.neutral:
         curve, critical = neutral_curve(rows)
         print("\nNeutral curve (zero of the rate in Gamma, linear between the bracketing runs):\n")
-        print("| nu_t | f* | dz | wavelength (sigma) | neutral Gamma | bracket |")
-        print("|---|---|---|---|---|---|")
+        print("| nu_t | f* | dz | dx | wavelength (sigma) | neutral Gamma | bracket |")
+        print("|---|---|---|---|---|---|---|")
         for c in curve:
             gn = f"{c['gamma_n']:.3f}" if c["bracketed"] else f"({c['kind']})"
-            print(f"| {c['nu_transport']:g} | {c['fstar']:g} | {c['dz']:g} | {c['wavelength']:.2f} | {gn} | "
+            print(f"| {c['nu_transport']:g} | {c['fstar']:g} | {c['dz']:g} | {c['dx']:g} | {c['wavelength']:.2f} | {gn} | "
                   f"[{c['below']:.3f}, {c['above']:.3f}] |")
         print("\nLowest point (onset among the wavelengths run):\n")
         for c in critical:
-            print(f"  nu_t {c['nu_transport']:g}, f* {c['fstar']:g}, dz {c['dz']:g}: Gamma_c = {c['gamma_n']:.3f} "
+            print(f"  nu_t {c['nu_transport']:g}, f* {c['fstar']:g}, dz {c['dz']:g}, dx {c['dx']:g}: Gamma_c = {c['gamma_n']:.3f} "
                   f"at wavelength {c['wavelength']:.2f} (bracket [{c['below']:.3f}, {c['above']:.3f}])")
             if c["unbracketed_growing"]:
                 print("    an upper bound only: growing at every Gamma run, from below it: wavelength(s) "
@@ -160,7 +166,7 @@ def main(argv=None):
             with open(a.neutral_csv, "w", newline="") as f:
                 for n in a.note:
                     f.write(f"# {n}\n")
-                w = csv.DictWriter(f, fieldnames=["nu_transport", "fstar", "dz", "wavelength", "gamma_n", "below",
+                w = csv.DictWriter(f, fieldnames=["nu_transport", "fstar", "dz", "dx", "wavelength", "gamma_n", "below",
                                                   "above", "bracketed"])
                 w.writeheader()
                 for c in curve:
@@ -176,14 +182,14 @@ def plot_neutral(curve, path):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    keys = sorted({(c["nu_transport"], c["fstar"], c["dz"]) for c in curve})
+    keys = sorted({group(c) for c in curve})
     for i, key in enumerate(keys):
         col = f"C{i}"
-        rs = sorted((c for c in curve if (c["nu_transport"], c["fstar"], c["dz"]) == key), key=lambda c: c["wavelength"])
+        rs = sorted((c for c in curve if group(c) == key), key=lambda c: c["wavelength"])
         lam = [c["wavelength"] for c in rs if c["bracketed"]]
         gn = [c["gamma_n"] for c in rs if c["bracketed"]]
         cap = "" if key[0] >= 1 else f", nu_t {key[0]:g}"
-        ax.plot(lam, gn, "o-", color=col, label=f"f* = {key[1]:g}, dz = {key[2]:g}{cap}")
+        ax.plot(lam, gn, "o-", color=col, label=f"f* = {key[1]:g}, dz = {key[2]:g}, dx = {key[3]:g}{cap}")
         for c in rs:
             if not c["bracketed"] and c["kind"] == "all decaying":
                 ax.plot(c["wavelength"], c["above"], "^", color=col, mfc="none")

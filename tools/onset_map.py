@@ -11,7 +11,7 @@ docs/continuum.md "Onset against f*").
   --neutral FILE       a continuum neutral-curve CSV (tools/continuum_mode_rates.py --neutral-csv): per f*,
                        Gamma_c = the lowest interpolated zero over the wavelengths, with its bracket;
                        an f* where no wavelength changes sign is drawn as "none up to the largest Gamma run"
-  --dz DZ              the continuum rows of this Delta z only (default 0.25)
+  --dz DZ, --dx DX     the continuum rows of this Delta z and Delta x only (default 0.25, 2)
   --neutral-label L    the continuum curve's legend
   --ref LABEL=F:G[:E]  a reference point (e.g. the paper's), f* F, Gamma G, error E; repeatable
   --jump R             smallest <psi^2> ratio that counts as the onset (default 2)
@@ -47,11 +47,12 @@ def md_bracket(rows, jump, psi2_pattern):
     return None, None, state, pts[0][0], pts[-1][0]
 
 
-def neutral_minima(rows, dz):
-    """{f*: (gamma_c, wavelength, below, above) or (None, None, None, largest Gamma run)}."""
+def neutral_minima(rows, dz, dx=2.0):
+    """{f*: (gamma_c, wavelength, below, above) or (None, None, None, largest Gamma run)} of the rows of
+    this dz and dx (a CSV without a dx column: dx = 2, the option's default)."""
     by_f = {}
     for r in rows:
-        if abs(r["dz"] - dz) > 1e-9:
+        if abs(r["dz"] - dz) > 1e-9 or abs(r.get("dx", 2.0) - dx) > 1e-9:
             continue
         by_f.setdefault(r["fstar"], []).append(r)
     out = {}
@@ -100,6 +101,7 @@ def main(argv=None):
     ap.add_argument("--md", action="append", default=[])
     ap.add_argument("--neutral")
     ap.add_argument("--dz", type=float, default=0.25)
+    ap.add_argument("--dx", type=float, default=2.0)
     ap.add_argument("--neutral-label", default="continuum, neutral-curve minimum")
     ap.add_argument("--ref", action="append", default=[])
     ap.add_argument("--jump", type=float, default=2.0)
@@ -113,7 +115,7 @@ def main(argv=None):
         if not path:
             raise SystemExit(f"--md '{spec}': expected FSTAR=FILE")
         md.append((float(f), md_bracket(read_csv(path)[1], a.jump, a.psi2_pattern)))
-    neutral = neutral_minima(read_neutral(a.neutral), a.dz) if a.neutral else {}
+    neutral = neutral_minima(read_neutral(a.neutral), a.dz, a.dx) if a.neutral else {}
     refs = [parse_ref(s) for s in a.ref]
 
     print("| model | f* | Gamma_c | bracket | note |")
@@ -151,7 +153,7 @@ def main(argv=None):
         cx = [(f, v) for f, v in neutral.items() if v[0] is not None]
         if cx:
             ax.plot([f for f, _ in cx], [v[0] for _, v in cx], "s-", color="C1",
-                    label=f"{a.neutral_label} (dz {a.dz:g})")
+                    label=f"{a.neutral_label} (dz {a.dz:g}, dx {a.dx:g})")
         labels = list(dict.fromkeys(label for label, _, _, _ in refs))  # one colour and legend entry per label
         for label, f, g, e in refs:
             i = labels.index(label)

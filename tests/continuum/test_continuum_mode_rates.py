@@ -17,7 +17,7 @@ import continuum_mode_rates as tool  # noqa: E402
 NY = 3
 
 
-def write_run(d, lx, m, gamma, rate, wobble=0.0, fstar=None):
+def write_run(d, lx, m, gamma, rate, wobble=0.0, fstar=None, dx=None):
     """z_cm = 4 + A(c) cos(2 pi m x / lx) + a disturbing mode m + 1; the power of mode m grows as exp(rate c)
     from cycle 5 on, after two cycles that change it by decades."""
     os.makedirs(d)
@@ -27,6 +27,8 @@ def write_run(d, lx, m, gamma, rate, wobble=0.0, fstar=None):
         f.create_group("config").attrs.update({"lx": lx, "gamma": gamma, "cont_initial_mode": m})
         if fstar is not None:
             f["config"].attrs.update({"fstar": fstar, "cont_dz": 0.25})
+        if dx is not None:
+            f["config"].attrs["cont_dx"] = dx
         for c in range(1, 13):
             amp = 1e-3 * np.exp(0.5 * rate * c) * (1e2 if c < 3 else 1.0) * (1 + wobble * (c % 2) * (c < 5))
             z = 4.0 + amp * np.cos(2 * np.pi * m * x / lx) + 1e-2 * np.cos(2 * np.pi * (m + 1) * x / lx)
@@ -76,7 +78,20 @@ with tempfile.TemporaryDirectory() as root:
         d = os.path.join(root, f"grow-{g}")
         write_run(d, 24.0, 1, g, 0.4, fstar=0.30)
         runs.append(tool.rate_of(os.path.join(d, "results.h5")))
+    # The same f* and wavelength at dx = 1 is a curve of its own (zero at 2.07), not mixed into dx = 2's.
+    for g in (2.05, 2.1):
+        d = os.path.join(root, f"dx1-{g}")
+        write_run(d, 28.0, 1, g, 1.7 * (g - 2.07), fstar=0.25, dx=1.0)
+        runs.append(tool.rate_of(os.path.join(d, "results.h5")))
     curve, critical = tool.neutral_curve(runs)
+    fine = [c for c in curve if c["dx"] == 1.0]
+    good = len(fine) == 1 and abs(fine[0]["gamma_n"] - 2.07) < 1e-9
+    print("dx = 1 curve", [(c["wavelength"], c["gamma_n"]) for c in fine], "ok" if good else "WRONG")
+    ok &= good
+    low1 = [c for c in critical if c["dx"] == 1.0]
+    ok &= len(low1) == 1 and abs(low1[0]["gamma_n"] - 2.07) < 1e-9
+    curve = [c for c in curve if c["dx"] == 2.0]
+    critical = [c for c in critical if c["dx"] == 2.0]
     for c in curve:
         key = (c["fstar"], c["wavelength"])
         if key in want:

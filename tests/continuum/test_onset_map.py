@@ -3,7 +3,7 @@
 with the largest <psi^2> jump (not the first or the last pair), a scan without a jump of --jump is no
 onset (disordered or patterned by its smallest <psi^2>), and per f* the continuum's Gamma_c is the lowest
 bracketed zero over the wavelengths of the chosen Delta z (unbracketed rows and other Delta z ignored),
-or none up to the largest Gamma run."""
+or none up to the largest Gamma run; rows of another Delta x are left out."""
 import contextlib
 import io
 import os
@@ -56,6 +56,14 @@ with tempfile.TemporaryDirectory() as d:
     check(m[0.25] == (2.11, 32.0, 2.1, 2.15), f"minimum {m[0.25]}")
     check(m[0.4] == (None, None, None, 3.4), f"none {m[0.4]}")
     check(tool.neutral_minima(tool.read_neutral(neutral), 0.125)[0.25][0] == 2.05, "dz selection")
+    # A CSV with a dx column: only the chosen dx's rows count.
+    with_dx = os.path.join(d, "neutral_dx.csv")
+    with open(with_dx, "w") as f:
+        f.write("nu_transport,fstar,dz,dx,wavelength,gamma_n,below,above,bracketed\n"
+                "1.0,0.38,0.25,2.0,20.0,2.77,2.6,3.0,True\n"
+                "1.0,0.38,0.25,1.0,20.0,2.28,2.2,2.3,True\n")
+    check(tool.neutral_minima(tool.read_neutral(with_dx), 0.25)[0.38][0] == 2.77, "dx 2 default")
+    check(tool.neutral_minima(tool.read_neutral(with_dx), 0.25, 1.0)[0.38][0] == 2.28, "dx 1 selection")
 
     out = io.StringIO()
     png = os.path.join(d, "map.png")
