@@ -14,7 +14,9 @@
 #   SEED_AMP  the seeded mode's amplitude (default 1e-2 of the column density)
 #   HEIGHT    ceiling (default 40 sigma: the seeded layer stays below it up to Gamma ~ 3)
 # Extra solver options go in OPTS; the scene defaults to the paper's f* = 0.25 one (any scene works: its
-# box is replaced by L x 6).
+# box is replaced by L x 6). Where rates sit near zero at short wavelengths (lambda <~ 12 dx, e.g. the
+# band's end at f* ~ 0.38-0.40 with the MD's law) the default dx = 2 damps them by up to 0.15 per cycle:
+# add -cont_dx 1 to OPTS there (docs/continuum.md "Where the band ends, and the lateral resolution").
 set -euo pipefail
 here="$(dirname "$0")"
 : "${OUTDIR:=runs/cont-neutral}"

@@ -51,6 +51,8 @@ def rate_of(path, first=5):
         fstar = float(c["fstar"]) if "fstar" in c else -1.0  # -1: not in the file (groups and sorts)
         dz = float(c["cont_dz"]) if "cont_dz" in c else -1.0
         dx = float(c["cont_dx"]) if "cont_dx" in c else 2.0  # the option's default (older files lack it)
+        law = str(c["cont_restitution_law"]) if "cont_restitution_law" in c else "constant"
+        eps4 = float(c["cont_lateral_dissipation"]) if "cont_lateral_dissipation" in c else 1.0 / 32.0
         cyc, p = continuum_onset.mode_power(f, lx / m)  # the x-mode m, power of the unnormalised DFT
         nx = f["fields/zcm/" + next(iter(f["fields/zcm"]))].shape[1]
     p = p / float(nx) ** 2  # in sigma^2: the mean square of the mode's share of z_cm
@@ -60,14 +62,18 @@ def rate_of(path, first=5):
     logp = np.log(np.maximum(p[sel], 1e-300))
     s = float(np.polyfit(cyc[sel], logp, 1)[0])
     steps = np.diff(logp) / np.diff(cyc[sel])
-    return {"gamma": gamma, "nu_transport": nu_t, "fstar": fstar, "dz": dz, "dx": dx, "seed": seed, "lx": lx, "mode": m, "wavelength": lx / m, "rate": s,
+    return {"gamma": gamma, "nu_transport": nu_t, "fstar": fstar, "dz": dz, "dx": dx, "law": law, "lateral_dissipation": eps4, "seed": seed, "lx": lx, "mode": m, "wavelength": lx / m, "rate": s,
             "rate_min": float(steps.min()), "rate_max": float(steps.max()), "power_last": float(p[-1]),
             "run": os.path.dirname(os.path.abspath(path))}
 
 
+GROUP = ("nu_transport", "law", "lateral_dissipation", "fstar", "dz", "dx")
+
+
 def group(r):
-    """What a neutral curve is drawn for: the dense-transport cap, f*, dz and dx of the runs."""
-    return (r["nu_transport"], r["fstar"], r["dz"], r["dx"])
+    """What a neutral curve is drawn for: the runs' dense-transport cap, restitution law, lateral
+    fourth-difference dissipation, f*, dz and dx."""
+    return tuple(r[k] for k in GROUP)
 
 
 def neutral_curve(rows):
@@ -85,8 +91,9 @@ def neutral_curve(rows):
         rs = sorted(rs, key=lambda r: r["gamma"])
         g = [r["gamma"] for r in rs]
         s = [r["rate"] for r in rs]
-        row = {"nu_transport": key[0], "fstar": key[1], "dz": key[2], "dx": key[3], "wavelength": key[4], "gamma_n": None,
-               "below": g[0], "above": g[-1], "bracketed": False}
+        row = dict(zip(GROUP, key[:-1]))
+        row.update({"wavelength": key[-1], "gamma_n": None,
+               "below": g[0], "above": g[-1], "bracketed": False})
         for i in range(len(rs) - 1):
             if s[i] < 0 <= s[i + 1]:
                 row.update(gamma_n=g[i] + (0 - s[i]) * (g[i + 1] - g[i]) / (s[i + 1] - s[i]), below=g[i],
@@ -129,11 +136,11 @@ def main(argv=None):
             continue
         rows.append(rate_of(path, a.first))
     rows.sort(key=lambda r: group(r) + (r["gamma"], r["wavelength"]))
-    print("| nu_t | f* | dz | dx | Gamma | seed | L_x | mode | wavelength (sigma) | rate /cycle | one-cycle rates | "
+    print("| nu_t | law | eps4 | f* | dz | dx | Gamma | seed | L_x | mode | wavelength (sigma) | rate /cycle | one-cycle rates | "
           "power (last) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r['nu_transport']:g} | {r['fstar']:g} | {r['dz']:g} | {r['dx']:g} | {r['gamma']:.3f} | {r['seed']:g} | "
+        print(f"| {r['nu_transport']:g} | {r['law']} | {r['lateral_dissipation']:g} | {r['fstar']:g} | {r['dz']:g} | {r['dx']:g} | {r['gamma']:.3f} | {r['seed']:g} | "
               f"{r['lx']:g} | {r['mode']} | "
               f"{r['wavelength']:.2f} | {r['rate']:+.3f} | "
               f"{r['rate_min']:+.2f} … {r['rate_max']:+.2f} | {r['power_last']:.2e} |")
@@ -141,7 +148,7 @@ def main(argv=None):
         with open(a.csv, "w", newline="") as f:
             for n in a.note:
                 f.write(f"# {n}\n")
-            w = csv.DictWriter(f, fieldnames=["nu_transport", "fstar", "dz", "dx", "gamma", "seed", "lx", "mode", "wavelength",
+            w = csv.DictWriter(f, fieldnames=list(GROUP) + ["gamma", "seed", "lx", "mode", "wavelength",
                                               "rate", "rate_min", "rate_max", "power_last"])
             w.writeheader()
             for r in rows:
@@ -149,15 +156,15 @@ def main(argv=None):
     if a.neutral:
         curve, critical = neutral_curve(rows)
         print("\nNeutral curve (zero of the rate in Gamma, linear between the bracketing runs):\n")
-        print("| nu_t | f* | dz | dx | wavelength (sigma) | neutral Gamma | bracket |")
-        print("|---|---|---|---|---|---|---|")
+        print("| nu_t | law | eps4 | f* | dz | dx | wavelength (sigma) | neutral Gamma | bracket |")
+        print("|---|---|---|---|---|---|---|---|---|")
         for c in curve:
             gn = f"{c['gamma_n']:.3f}" if c["bracketed"] else f"({c['kind']})"
-            print(f"| {c['nu_transport']:g} | {c['fstar']:g} | {c['dz']:g} | {c['dx']:g} | {c['wavelength']:.2f} | {gn} | "
+            print(f"| {c['nu_transport']:g} | {c['law']} | {c['lateral_dissipation']:g} | {c['fstar']:g} | {c['dz']:g} | {c['dx']:g} | {c['wavelength']:.2f} | {gn} | "
                   f"[{c['below']:.3f}, {c['above']:.3f}] |")
         print("\nLowest point (onset among the wavelengths run):\n")
         for c in critical:
-            print(f"  nu_t {c['nu_transport']:g}, f* {c['fstar']:g}, dz {c['dz']:g}, dx {c['dx']:g}: Gamma_c = {c['gamma_n']:.3f} "
+            print(f"  nu_t {c['nu_transport']:g}, {c['law']}, eps4 {c['lateral_dissipation']:g}, f* {c['fstar']:g}, dz {c['dz']:g}, dx {c['dx']:g}: Gamma_c = {c['gamma_n']:.3f} "
                   f"at wavelength {c['wavelength']:.2f} (bracket [{c['below']:.3f}, {c['above']:.3f}])")
             if c["unbracketed_growing"]:
                 print("    an upper bound only: growing at every Gamma run, from below it: wavelength(s) "
@@ -166,7 +173,7 @@ def main(argv=None):
             with open(a.neutral_csv, "w", newline="") as f:
                 for n in a.note:
                     f.write(f"# {n}\n")
-                w = csv.DictWriter(f, fieldnames=["nu_transport", "fstar", "dz", "dx", "wavelength", "gamma_n", "below",
+                w = csv.DictWriter(f, fieldnames=list(GROUP) + ["wavelength", "gamma_n", "below",
                                                   "above", "bracketed"])
                 w.writeheader()
                 for c in curve:
@@ -189,7 +196,9 @@ def plot_neutral(curve, path):
         lam = [c["wavelength"] for c in rs if c["bracketed"]]
         gn = [c["gamma_n"] for c in rs if c["bracketed"]]
         cap = "" if key[0] >= 1 else f", nu_t {key[0]:g}"
-        ax.plot(lam, gn, "o-", color=col, label=f"f* = {key[1]:g}, dz = {key[2]:g}, dx = {key[3]:g}{cap}")
+        c0 = rs[0]
+        extra = "" if c0["law"] == "bizon_thermal" else f", {c0['law']}"
+        ax.plot(lam, gn, "o-", color=col, label=f"f* = {c0['fstar']:g}, dz = {c0['dz']:g}, dx = {c0['dx']:g}{cap}{extra}")
         for c in rs:
             if not c["bracketed"] and c["kind"] == "all decaying":
                 ax.plot(c["wavelength"], c["above"], "^", color=col, mfc="none")

@@ -8,10 +8,14 @@ docs/continuum.md "Onset against f*").
                        Gamma values across which <psi^2> jumps most, if that jump is at least --jump;
                        otherwise the scan has no onset inside it (all disordered or all patterned, told
                        apart by --psi2-pattern)
-  --neutral FILE       a continuum neutral-curve CSV (tools/continuum_mode_rates.py --neutral-csv): per f*,
+  --neutral FILE       a continuum neutral-curve CSV (tools/continuum_mode_rates.py --neutral-csv; repeatable,
+                       the files' rows taken together): per f*,
                        Gamma_c = the lowest interpolated zero over the wavelengths, with its bracket;
                        an f* where no wavelength changes sign is drawn as "none up to the largest Gamma run"
-  --dz DZ, --dx DX     the continuum rows of this Delta z and Delta x only (default 0.25, 2)
+  --dz DZ, --dx DX     the continuum rows of this Delta z and Delta x only (default 0.25, 2); --dx
+                       repeatable: one curve per Delta x
+  --law L, --eps4 E    where the rows name them, only those of this restitution law (default: any) and
+                       lateral fourth-difference dissipation (default 1/32, the option's default)
   --neutral-label L    the continuum curve's legend
   --ref LABEL=F:G[:E]  a reference point (e.g. the paper's), f* F, Gamma G, error E; repeatable
   --jump R             smallest <psi^2> ratio that counts as the onset (default 2)
@@ -47,12 +51,17 @@ def md_bracket(rows, jump, psi2_pattern):
     return None, None, state, pts[0][0], pts[-1][0]
 
 
-def neutral_minima(rows, dz, dx=2.0):
+def neutral_minima(rows, dz, dx=2.0, law=None, eps4=1.0 / 32.0):
     """{f*: (gamma_c, wavelength, below, above) or (None, None, None, largest Gamma run)} of the rows of
-    this dz and dx (a CSV without a dx column: dx = 2, the option's default)."""
+    this dz and dx, and of this restitution law and lateral dissipation where the rows name them (a CSV
+    without a dx column: dx = 2, the option's default; law None: any)."""
     by_f = {}
     for r in rows:
         if abs(r["dz"] - dz) > 1e-9 or abs(r.get("dx", 2.0) - dx) > 1e-9:
+            continue
+        if law is not None and r.get("law", law) != law:
+            continue
+        if abs(r.get("lateral_dissipation", eps4) - eps4) > 1e-12:
             continue
         by_f.setdefault(r["fstar"], []).append(r)
     out = {}
@@ -82,6 +91,8 @@ def read_neutral(path):
             for k, v in zip(header, cells):
                 if v in ("True", "False"):
                     row[k] = 1.0 if v == "True" else 0.0
+                elif k == "law":
+                    row[k] = v
                 else:
                     row[k] = float(v) if v else float("nan")
             rows.append(row)
@@ -99,9 +110,11 @@ def parse_ref(spec):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--md", action="append", default=[])
-    ap.add_argument("--neutral")
+    ap.add_argument("--neutral", action="append", default=[])
+    ap.add_argument("--law", default=None)
+    ap.add_argument("--eps4", type=float, default=1.0 / 32.0)
     ap.add_argument("--dz", type=float, default=0.25)
-    ap.add_argument("--dx", type=float, default=2.0)
+    ap.add_argument("--dx", type=float, action="append", default=[])
     ap.add_argument("--neutral-label", default="continuum, neutral-curve minimum")
     ap.add_argument("--ref", action="append", default=[])
     ap.add_argument("--jump", type=float, default=2.0)
@@ -115,7 +128,9 @@ def main(argv=None):
         if not path:
             raise SystemExit(f"--md '{spec}': expected FSTAR=FILE")
         md.append((float(f), md_bracket(read_csv(path)[1], a.jump, a.psi2_pattern)))
-    neutral = neutral_minima(read_neutral(a.neutral), a.dz, a.dx) if a.neutral else {}
+    neutral_rows = [r for path in a.neutral for r in read_neutral(path)]
+    dxs = a.dx or [2.0]
+    neutral = {dx: neutral_minima(neutral_rows, a.dz, dx, a.law, a.eps4) for dx in dxs} if neutral_rows else {}
     refs = [parse_ref(s) for s in a.ref]
 
     print("| model | f* | Gamma_c | bracket | note |")
@@ -125,11 +140,12 @@ def main(argv=None):
             print(f"| MD | {f:g} | {0.5 * (b[0] + b[1]):.3f} | [{b[0]:g}, {b[1]:g}] | <psi^2> x{b[2]:.1f} |")
         else:
             print(f"| MD | {f:g} | | none in [{b[3]:g}, {b[4]:g}] | {b[2]} throughout |")
-    for f, (g, lam, lo, hi) in neutral.items():
-        if g is not None:
-            print(f"| continuum | {f:g} | {g:.3f} | [{lo:g}, {hi:g}] | lambda_c {lam:g} sigma |")
-        else:
-            print(f"| continuum | {f:g} | | none up to {hi:g} | every wavelength run decays |")
+    for dx, curve in neutral.items():
+        for f, (g, lam, lo, hi) in curve.items():
+            if g is not None:
+                print(f"| continuum, dx {dx:g} | {f:g} | {g:.3f} | [{lo:g}, {hi:g}] | lambda_c {lam:g} sigma |")
+            else:
+                print(f"| continuum, dx {dx:g} | {f:g} | | none up to {hi:g} | every wavelength run decays |")
     for label, f, g, e in refs:
         print(f"| {label} | {f:g} | {g:g} | +- {e:g} | reference |")
 
@@ -150,10 +166,13 @@ def main(argv=None):
             if b[0] is None:
                 ax.annotate("", xy=(f, b[4] + 0.08), xytext=(f, b[4]),
                             arrowprops={"arrowstyle": "->", "color": "C0"})
-        cx = [(f, v) for f, v in neutral.items() if v[0] is not None]
-        if cx:
-            ax.plot([f for f, _ in cx], [v[0] for _, v in cx], "s-", color="C1",
-                    label=f"{a.neutral_label} (dz {a.dz:g}, dx {a.dx:g})")
+        styles = ["s-", "s--", "s:"]
+        for i, (dx, curve) in enumerate(neutral.items()):
+            cx = [(f, v) for f, v in curve.items() if v[0] is not None]
+            if cx:
+                ax.plot([f for f, _ in cx], [v[0] for _, v in cx], styles[i % 3], color="C1",
+                        markerfacecolor="C1" if i == 0 else "none",
+                        label=f"{a.neutral_label} (dz {a.dz:g}, dx {dx:g})")
         labels = list(dict.fromkeys(label for label, _, _, _ in refs))  # one colour and legend entry per label
         for label, f, g, e in refs:
             i = labels.index(label)
@@ -163,11 +182,18 @@ def main(argv=None):
         lo, hi = ax.get_ylim()
         top = hi + 0.1 * (hi - lo)
         ax.set_ylim(lo, top + 0.05 * (hi - lo))
-        for f, v in neutral.items():
-            if v[0] is None:
-                ax.plot([f], [top], "^", color="C1", markerfacecolor="none")
-                ax.annotate(f"continuum: none up to {v[3]:g}", (f, top), textcoords="offset points",
-                            xytext=(-120, -3), fontsize=8, color="C1")
+        nones = {}
+        for dx, curve in neutral.items():
+            for f, v in curve.items():
+                if v[0] is None:
+                    nones.setdefault(f, []).append(f"{v[3]:g} (dx {dx:g})")
+        for f in nones:
+            ax.plot([f], [top], "^", color="C1", markerfacecolor="none")
+        if nones:
+            text = "continuum, no onset (open triangles): " + "; ".join(
+                f"f* {f:g} up to " + ", ".join(what) for f, what in sorted(nones.items()))
+            ax.text(0.99, 0.02, text, transform=ax.transAxes, ha="right", va="bottom", fontsize=7, color="C1",
+                    wrap=True)
         ax.set_xlabel("f*")
         ax.set_ylabel("Gamma_c")
         ax.legend(fontsize=7, loc="upper left")

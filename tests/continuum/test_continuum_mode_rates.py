@@ -17,7 +17,7 @@ import continuum_mode_rates as tool  # noqa: E402
 NY = 3
 
 
-def write_run(d, lx, m, gamma, rate, wobble=0.0, fstar=None, dx=None):
+def write_run(d, lx, m, gamma, rate, wobble=0.0, fstar=None, dx=None, attrs=None):
     """z_cm = 4 + A(c) cos(2 pi m x / lx) + a disturbing mode m + 1; the power of mode m grows as exp(rate c)
     from cycle 5 on, after two cycles that change it by decades."""
     os.makedirs(d)
@@ -29,6 +29,7 @@ def write_run(d, lx, m, gamma, rate, wobble=0.0, fstar=None, dx=None):
             f["config"].attrs.update({"fstar": fstar, "cont_dz": 0.25})
         if dx is not None:
             f["config"].attrs["cont_dx"] = dx
+        f["config"].attrs.update(attrs or {})
         for c in range(1, 13):
             amp = 1e-3 * np.exp(0.5 * rate * c) * (1e2 if c < 3 else 1.0) * (1 + wobble * (c % 2) * (c < 5))
             z = 4.0 + amp * np.cos(2 * np.pi * m * x / lx) + 1e-2 * np.cos(2 * np.pi * (m + 1) * x / lx)
@@ -83,7 +84,21 @@ with tempfile.TemporaryDirectory() as root:
         d = os.path.join(root, f"dx1-{g}")
         write_run(d, 28.0, 1, g, 1.7 * (g - 2.07), fstar=0.25, dx=1.0)
         runs.append(tool.rate_of(os.path.join(d, "results.h5")))
+    # Runs of another restitution law or lateral dissipation are curves of their own as well (they were
+    # mixed into one before the law and eps4 joined the grouping).
+    for g in (2.05, 2.1):
+        for n, attrs in (("law", {"cont_restitution_law": "bizon_thermal"}), ("eps4", {"cont_lateral_dissipation": 0.0})):
+            d = os.path.join(root, f"{n}-{g}")
+            write_run(d, 28.0, 1, g, 1.7 * (g - 2.06), fstar=0.25, attrs=attrs)
+            runs.append(tool.rate_of(os.path.join(d, "results.h5")))
     curve, critical = tool.neutral_curve(runs)
+    other = [c for c in curve if c["law"] == "bizon_thermal" or c["lateral_dissipation"] == 0.0]
+    good = len(other) == 2 and all(abs(c["gamma_n"] - 2.06) < 1e-9 for c in other)
+    print("law / eps4 curves", [(c["law"], c["lateral_dissipation"], c["gamma_n"]) for c in other],
+          "ok" if good else "WRONG")
+    ok &= good
+    curve = [c for c in curve if c not in other]
+    critical = [c for c in critical if c["law"] == "constant" and c["lateral_dissipation"] != 0.0]
     fine = [c for c in curve if c["dx"] == 1.0]
     good = len(fine) == 1 and abs(fine[0]["gamma_n"] - 2.07) < 1e-9
     print("dx = 1 curve", [(c["wavelength"], c["gamma_n"]) for c in fine], "ok" if good else "WRONG")

@@ -59,10 +59,14 @@ with tempfile.TemporaryDirectory() as d:
     # A CSV with a dx column: only the chosen dx's rows count.
     with_dx = os.path.join(d, "neutral_dx.csv")
     with open(with_dx, "w") as f:
-        f.write("nu_transport,fstar,dz,dx,wavelength,gamma_n,below,above,bracketed\n"
-                "1.0,0.38,0.25,2.0,20.0,2.77,2.6,3.0,True\n"
-                "1.0,0.38,0.25,1.0,20.0,2.28,2.2,2.3,True\n")
-    check(tool.neutral_minima(tool.read_neutral(with_dx), 0.25)[0.38][0] == 2.77, "dx 2 default")
+        f.write("nu_transport,law,lateral_dissipation,fstar,dz,dx,wavelength,gamma_n,below,above,bracketed\n"
+                "1.0,bizon_thermal,0.03125,0.38,0.25,2.0,20.0,2.77,2.6,3.0,True\n"
+                "1.0,bizon_thermal,0.03125,0.38,0.25,1.0,20.0,2.28,2.2,2.3,True\n"
+                "1.0,bizon_thermal,0.0,0.38,0.25,2.0,20.0,2.5,2.4,2.6,True\n"
+                "1.0,constant,0.03125,0.38,0.25,2.0,20.0,2.0,1.9,2.1,True\n")
+    check(tool.neutral_minima(tool.read_neutral(with_dx), 0.25, law="bizon_thermal")[0.38][0] == 2.77, "dx 2 default")
+    check(tool.neutral_minima(tool.read_neutral(with_dx), 0.25, eps4=0.0)[0.38][0] == 2.5, "eps4 selection")
+    check(tool.neutral_minima(tool.read_neutral(with_dx), 0.25, law="constant")[0.38][0] == 2.0, "law selection")
     check(tool.neutral_minima(tool.read_neutral(with_dx), 0.25, 1.0)[0.38][0] == 2.28, "dx 1 selection")
 
     out = io.StringIO()
@@ -74,7 +78,7 @@ with tempfile.TemporaryDirectory() as d:
     check(rc == 0 and os.path.getsize(png) > 0, "picture")
     check("| MD | 0.3 | 2.050 | [2, 2.1] |" in text, "MD row:\n" + text)
     check("| MD | 0.2 | | none in [1.6, 1.7] | disordered throughout |" in text, "MD none row:\n" + text)
-    check("| continuum | 0.4 | | none up to 3.4 |" in text, "continuum none row:\n" + text)
+    check("| continuum, dx 2 | 0.4 | | none up to 3.4 |" in text, "continuum none row:\n" + text)
     check("| paper | 0.25 | 1.84 | +- 0.01 | reference |" in text, "reference row:\n" + text)
 
 print("ok" if ok else "FAILED")
