@@ -37,6 +37,52 @@ for key, want in (("samples", sys.argv[2]), ("cycles", sys.argv[3])):
         sys.exit(1)
 PY
 }
+# same_options DIR ARGS... fails, naming the option, when DIR/results.h5 holds a run whose stored
+# configuration differs from one of the "-name value" pairs in ARGS (the solver options a scan is about to
+# use there): a re-run with other options (OPTS="-cont_dx 1", another f*) into the same OUTDIR would
+# otherwise skip or extend the old runs silently. Options the configuration does not store, and the run
+# length (-transient_cycles, -average_cycles: a longer CYCLES extends a run on purpose), are not compared.
+same_options() {
+  [ -f "$1/results.h5" ] || return 0
+  "$SHAKER_PYTHON" - "$@" <<'PY'
+import sys, h5py
+d, args = sys.argv[1], sys.argv[2:]
+with h5py.File(d + "/results.h5", "r") as f:
+    c = dict(f["config"].attrs) if "config" in f else {}
+def number(s):
+    try:
+        return float(s)
+    except ValueError:
+        return None
+skip = {"transient_cycles", "average_cycles", "output", "restart", "log_view", "progress_interval"}
+bad = []
+i = 0
+while i < len(args):
+    a = args[i]
+    has_value = i + 1 < len(args) and (not args[i + 1].startswith("-") or number(args[i + 1]) is not None)
+    name, value = a.lstrip("-"), args[i + 1] if has_value else None
+    i += 2 if has_value else 1
+    if not a.startswith("-") or value is None or name in skip or name not in c:
+        continue
+    stored = c[name]
+    if isinstance(stored, bytes):
+        stored = stored.decode()
+    if hasattr(stored, "item"):
+        stored = stored.item()
+    if isinstance(stored, bool):
+        same = stored == (value.lower() in ("1", "true", "yes", "on"))
+    elif isinstance(stored, (int, float)) and number(value) is not None:
+        same = abs(float(stored) - number(value)) <= 1e-12 * max(1.0, abs(float(stored)))
+    else:
+        same = str(stored) == value
+    if not same:
+        bad.append(f"-{name} {value} (the run there has {stored})")
+if bad:
+    print(f"jobs: {d} holds a run with other options: " + ", ".join(bad) +
+          "; use another OUTDIR or remove the directory", file=sys.stderr)
+    sys.exit(1)
+PY
+}
 resume_from() {
   RESTART=()
   if ls "$1"/checkpoints/*.h5 >/dev/null 2>&1; then RESTART=(-restart latest); fi

@@ -21,6 +21,7 @@ LY_OPT=()
 for g in $GAMMAS; do
   dir="$OUTDIR/gamma-$g"
   mkdir -p "$dir"
+  same_options "$dir" "${SCENE_OPT[@]}" -gamma "$g" "${LY_OPT[@]}" ${OPTS:-} || exit 1
   if [ -f "$dir/results.h5" ] && ! ls "$dir"/checkpoints/*.h5 >/dev/null 2>&1; then continue; fi
   RESTART=()
   if ls "$dir"/checkpoints/*.h5 >/dev/null 2>&1; then

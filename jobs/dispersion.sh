@@ -21,6 +21,7 @@ read -r TRANSIENT AVERAGE <<<"${CYCLES:-400 100}"
 for fs in $FSTARS; do
   dir="$OUTDIR/fstar-$fs"
   mkdir -p "$dir"
+  same_options "$dir" "${SCENE_OPT[@]}" -fstar "$fs" ${OPTS:-} || exit 1
   if run_finished "$dir" "$AVERAGE" $((TRANSIENT + AVERAGE)); then continue; fi
   resume_from "$dir"
   echo "dispersion ($MODEL): f* = $fs -> $dir"

@@ -20,6 +20,7 @@ read -r TRANSIENT AVERAGE <<<"${CYCLES:-400 100}"
 for g in $GAMMAS; do
   dir="$OUTDIR/gamma-$g"
   mkdir -p "$dir"
+  same_options "$dir" "${SCENE_OPT[@]}" -gamma "$g" ${OPTS:-} || exit 1
   if run_finished "$dir" "$AVERAGE" $((TRANSIENT + AVERAGE)); then continue; fi
   resume_from "$dir"
   echo "md onset: Gamma = $g -> $dir"

@@ -32,3 +32,6 @@ set_tests_properties(io.sample PROPERTIES FIXTURES_SETUP io_sample FIXTURES_REQU
 add_test(NAME io.python COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_tools.py ${_sample_dir}
                                 ${PROJECT_SOURCE_DIR}/tools)
 set_tests_properties(io.python PROPERTIES FIXTURES_REQUIRED io_sample LABELS unit)
+# jobs/common.sh's same_options: a scan re-run into a directory of runs made with other options is refused.
+add_test(NAME io.job_options COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_job_options.py)
+set_tests_properties(io.job_options PROPERTIES LABELS unit)
