@@ -19,6 +19,7 @@ export MODEL=sh OUTDIR="$OUT"
 source "$(dirname "$0")/common.sh"
 for eps in $EPS_LIST; do
   dir="$OUTDIR/eps$eps"
+  same_options "$dir" "${SCENE_OPT[@]}" -sh_eps "$eps" "$@" || exit 1
   if [ -f "$dir/results.h5" ] && "$SHAKER_PYTHON" -c "import h5py,sys; sys.exit(0 if 'summary' in h5py.File(sys.argv[1],'r') else 1)" "$dir/results.h5" 2>/dev/null; then
     echo "sh-sweep: eps = $eps done already ($dir)"
     continue
