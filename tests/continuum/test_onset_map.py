@@ -81,5 +81,13 @@ with tempfile.TemporaryDirectory() as d:
     check("| continuum, dx 2 | 0.4 | | none up to 3.4 |" in text, "continuum none row:\n" + text)
     check("| paper | 0.25 | 1.84 | +- 0.01 | reference |" in text, "reference row:\n" + text)
 
+    # Two Delta x at once: one table block (and curve) each, from two files taken together.
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        rc = tool.main(["--neutral", neutral, "--neutral", with_dx, "--law", "bizon_thermal", "--dx", "2", "--dx", "1"])
+    text = out.getvalue()
+    check(rc == 0 and "| continuum, dx 2 | 0.38 | 2.770 |" in text and "| continuum, dx 1 | 0.38 | 2.280 |" in text
+          and "| continuum, dx 2 | 0.25 | 2.110 |" in text, "two dx:\n" + text)
+
 print("ok" if ok else "FAILED")
 sys.exit(0 if ok else 1)
