@@ -8,13 +8,13 @@ cycle, fitted as log P = a + s * cycle over the samples with cycle >= --from (de
 cycles project the seed onto the Floquet modes and can change the power by decades); also the smallest
 and largest one-cycle rate over the same samples (their spread says how steady the rate is) and the
 power at the last sample (against the noise floor of the flow's round-off, ~1e-15 sigma^2 per mode).
-Rows carry the run's dense-transport cap (-cont_nu_transport; its default 1 is no cap: the model as
-specified), f*, Δz and seed amplitude (-cont_initial_noise), sorted by the cap, f*, Δz, Gamma and wavelength
-L_x / m; a growing mode has s > 0.
+Rows carry what a curve is drawn for (GROUP: the run's dense-transport cap, -cont_nu_transport, whose
+default 1 is no cap; the restitution law; the lateral fourth-difference dissipation; f*, Δz and Δx) and the
+seed amplitude (-cont_initial_noise), sorted by those, Gamma and wavelength L_x / m; a growing mode has s > 0.
 
---neutral adds the neutral curve: for each (cap, f*, Δz, wavelength) run at two or more Gammas, the Gamma
+--neutral adds the neutral curve: for each GROUP and wavelength run at two or more Gammas, the Gamma
 where the rate changes sign (linear interpolation between the two runs that bracket the first change
-from decay to growth; "> max" or "< min" when there is none), and for each (cap, f*, Δz) its lowest
+from decay to growth; "> max" or "< min" when there is none), and for each GROUP its lowest
 point: the critical Gamma_c and wavelength of the onset among the wavelengths run (a bracket only as
 fine as the wavelengths and Gammas sampled; flagged as an upper bound when some wavelength grows at every
 Gamma run, from Gamma_c or below).
@@ -77,9 +77,9 @@ def group(r):
 
 
 def neutral_curve(rows):
-    """Neutral Gamma of each (cap, f*, dz, dx, wavelength) and the lowest one of each (cap, f*, dz, dx).
+    """Neutral Gamma of each GROUP and wavelength, and the lowest one of each GROUP.
 
-    Returns (curve, critical): curve rows {nu_transport, fstar, dz, dx, wavelength, gamma_n, below, above}
+    Returns (curve, critical): curve rows {GROUP's keys, wavelength, gamma_n, below, above}
     with gamma_n the interpolated zero of the rate (None when the runs do not bracket it; below/above the
     bracketing Gammas, or the range run), critical rows the same for the lowest gamma_n of each group."""
     groups = {}
@@ -91,9 +91,7 @@ def neutral_curve(rows):
         rs = sorted(rs, key=lambda r: r["gamma"])
         g = [r["gamma"] for r in rs]
         s = [r["rate"] for r in rs]
-        row = dict(zip(GROUP, key[:-1]))
-        row.update({"wavelength": key[-1], "gamma_n": None,
-               "below": g[0], "above": g[-1], "bracketed": False})
+        row = dict(zip(GROUP, key[:-1]), wavelength=key[-1], gamma_n=None, below=g[0], above=g[-1], bracketed=False)
         for i in range(len(rs) - 1):
             if s[i] < 0 <= s[i + 1]:
                 row.update(gamma_n=g[i] + (0 - s[i]) * (g[i + 1] - g[i]) / (s[i + 1] - s[i]), below=g[i],

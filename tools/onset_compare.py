@@ -25,8 +25,19 @@ import sys
 import numpy as np
 
 
+def cell(v):
+    """A CSV cell: a float, NaN when empty, or the (stripped) text where it is not a number."""
+    v = v.strip()
+    if not v:
+        return float("nan")
+    try:
+        return float(v)
+    except ValueError:
+        return v
+
+
 def read_csv(path):
-    """Comment lines (#) and the rows of the first table, as a list of dicts of floats."""
+    """Comment lines (#) and the rows of the first table, as a list of dicts (cells as by cell())."""
     comments, rows, header = [], [], None
     with open(path) as f:
         for line in f:
@@ -39,7 +50,7 @@ def read_csv(path):
             if header is None:
                 header = [c.strip() for c in cells]
                 continue
-            rows.append({k: float(v) if v.strip() else float("nan") for k, v in zip(header, cells)})
+            rows.append({k: cell(v) for k, v in zip(header, cells)})
     return comments, rows
 
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The onset against the driving frequency: Gamma_c(f*) of MD scans and of the continuum's neutral
-curves side by side, with reference values, from the kept CSV summaries in docs/data/ (docs/md.md and
-docs/continuum.md "Onset against f*").
+curves side by side, with reference values, from the kept CSV summaries in docs/data/ (docs/continuum.md
+"Where the band ends, and the lateral resolution"; docs/md.md "Onset at f* = 0.30, 0.38 and 0.40").
 
   --md FSTAR=FILE      an MD onset scan at that f* (a tools/md_onset.py summary or a transcription:
                        columns gamma, psi2, ...), repeatable. Its onset bracket is the pair of neighbouring
@@ -35,8 +35,9 @@ from onset_compare import read_csv  # noqa: E402
 
 
 def md_bracket(rows, jump, psi2_pattern):
-    """(below, above, ratio) of the largest <psi^2> jump between neighbouring Gamma values, or (None,
-    None, state) with state 'disordered' / 'patterned' when no jump reaches `jump`."""
+    """(below, above, ratio, first Gamma, last Gamma) with the largest <psi^2> jump between neighbouring
+    Gamma values, or (None, None, state, first, last) with state 'disordered' / 'patterned' when no jump
+    reaches `jump`."""
     pts = sorted((r["gamma"], r["psi2"]) for r in rows if not math.isnan(r["psi2"]))
     if len(pts) < 1:
         raise ValueError("an MD scan without points")
@@ -46,7 +47,7 @@ def md_bracket(rows, jump, psi2_pattern):
         if ratio > best[2]:
             best = (g0, g1, ratio)
     if best[0] is not None and best[2] >= jump:
-        return best
+        return best + (pts[0][0], pts[-1][0])
     state = "patterned" if min(p for _, p in pts) > psi2_pattern else "disordered"
     return None, None, state, pts[0][0], pts[-1][0]
 
@@ -76,26 +77,12 @@ def neutral_minima(rows, dz, dx=2.0, law=None, eps4=1.0 / 32.0):
 
 
 def read_neutral(path):
-    """The neutral CSV, with its True/False column as 1/0."""
-    rows = []
-    header = None
-    with open(path) as fh:
-        for line in fh:
-            if line.startswith("#") or not line.strip():
-                continue
-            cells = [c.strip() for c in line.strip().split(",")]
-            if header is None:
-                header = cells
-                continue
-            row = {}
-            for k, v in zip(header, cells):
-                if v in ("True", "False"):
-                    row[k] = 1.0 if v == "True" else 0.0
-                elif k == "law":
-                    row[k] = v
-                else:
-                    row[k] = float(v) if v else float("nan")
-            rows.append(row)
+    """The neutral CSV's rows (onset_compare.read_csv), its True/False column as 1/0."""
+    rows = read_csv(path)[1]
+    for r in rows:
+        for k, v in r.items():
+            if v in ("True", "False"):
+                r[k] = 1.0 if v == "True" else 0.0
     return rows
 
 
