@@ -104,6 +104,9 @@ const core::ParamTable& options_table() {
                  "initial perturbation: 0 random per column (from -seed); m >= 1 the single lateral mode "
                  "cos(2 pi m x / L_x), for growth rates of one wavelength L_x/m",
                  Range::closed(0, 100000))
+        .text("initial_state", "",
+              "start from the state held by this continuum checkpoint (same box and grid; other options may "
+              "differ: continuation, hysteresis) at t = 0 instead of the slab; empty: the slab")
         .boolean("profiles", false, "accumulate vertical profiles n(z), T(z), u_z(z), z_cm at -cont_profile_phases")
         .integer("profile_phases", 8, "1", "phases per cycle of the profiles (0, 1/P, ...)", Range::closed(1, 1000))
         .real("profile_dz", 0.5, "sigma", "lab-frame bin of the profiles", Range::left_open(0, 100))
@@ -250,6 +253,7 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
 
   r.initial_temperature = c.real("cont_initial_temperature");
   r.initial_noise = c.real("cont_initial_noise");
+  r.initial_state = c.text("cont_initial_state");
   r.profiles = c.boolean("cont_profiles");
   r.floor_conserve = c.boolean("cont_floor_conserve");
   r.profile_phases = static_cast<int>(c.integer("cont_profile_phases"));

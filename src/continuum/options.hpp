@@ -23,7 +23,8 @@ struct RunSettings {
   int nx = 1, ny = 1, nz = 160;
   double initial_temperature = 0.1;
   double initial_noise = 0.01;
-  int initial_mode = 0;  // 0: random columns; m >= 1: the (m, 0) lateral mode (linear-stability runs)
+  std::string initial_state;  // a checkpoint whose /state is the initial condition (empty: the slab)
+  int initial_mode = 0;       // 0: random columns; m >= 1: the (m, 0) lateral mode (linear-stability runs)
   int profile_phases = 8;
   bool profiles = false;
   bool floor_conserve = true;  // remove the density floor's mass at every cycle's end (Solver::restore_mass)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "core/log.hpp"
 #include "core/run_control.hpp"
 #include "io/checkpoint.hpp"
+#include "io/provenance.hpp"
 #include "io/series.hpp"
 #include "io/signals.hpp"
 #include "pattern/pattern.hpp"
@@ -57,6 +59,39 @@ Simulation::Simulation(MPI_Comm comm, const core::Config& cfg)
 
 Simulation::~Simulation() = default;
 
+std::vector<double> Simulation::read_initial_state(const std::vector<std::uint64_t>& shape, std::uint64_t first,
+                                                   std::uint64_t count) const {
+  const std::string& path = m_run.initial_state;
+  const std::string where = "-cont_initial_state " + path;
+  int there = 0;
+  if (core::comm_rank(m_comm) == 0) {
+    std::error_code ec;
+    there = std::filesystem::is_regular_file(path, ec) ? 1 : 0;
+  }
+  MPI_Bcast(&there, 1, MPI_INT, 0, m_comm);
+  if (!there) throw core::Error(where + ": no such file");
+  io::H5File f = io::H5File::open(m_comm, path, io::Mode::read);
+  if (!f.exists("/checkpoint") || !f.has_attr("/checkpoint", "complete") ||
+      f.attr_int("/checkpoint", "complete") != 1 || !f.exists("/state"))
+    throw core::Error(where + ": not a complete checkpoint (no /checkpoint@complete = 1 and /state)");
+  if (f.attr_string("/checkpoint", "model") != "continuum")
+    throw core::Error(where + ": written by model '" + f.attr_string("/checkpoint", "model") + "', not 'continuum'");
+  if (f.shape("/state") != shape) {
+    std::string dims;
+    for (auto d : f.shape("/state")) dims += (dims.empty() ? "" : " x ") + std::to_string(d);
+    throw core::Error(where + ": its state has " + dims + " values (nz x ny x nx x dof), this grid " +
+                      std::to_string(shape[0]) + " x " + std::to_string(shape[1]) + " x " + std::to_string(shape[2]) +
+                      " x " + std::to_string(shape[3]));
+  }
+  // Same cell counts are not enough: the box and the cell edges must be the same too.
+  const core::Config stored = io::read_config(f, m_cfg);
+  for (const char* name : {"lx", "ly", "cont_lateral", "cont_dx", "cont_dz", "cont_height"})
+    if (stored.has(name) && stored.text(name) != m_cfg.text(name))
+      throw core::Error(where + ": written with -" + name + " " + stored.text(name) + ", this run has " +
+                        m_cfg.text(name));
+  return f.read_range<double>("/state", first, count);
+}
+
 RunSummary Simulation::run() {
   core::Stopwatch wall;
   Solver& solver = *m_solver;
@@ -65,6 +100,13 @@ RunSummary Simulation::run() {
   const auto& st = m_run.solver;
   const std::vector<std::uint64_t> state_shape = {std::uint64_t(st.cells[2]), std::uint64_t(st.cells[1]),
                                                   std::uint64_t(st.cells[0]), std::uint64_t(ndof)};
+  Vec nat = solver.create_natural();
+  PetscInt lo = 0, hi = 0;
+  core::check_petsc(VecGetOwnershipRange(nat, &lo, &hi), "VecGetOwnershipRange");
+  // -cont_initial_state is read (and checked) before anything is written.
+  std::vector<double> initial_state;
+  if (m_rc.restart.empty() && !m_run.initial_state.empty())
+    initial_state = read_initial_state(state_shape, std::uint64_t(lo), std::uint64_t(hi - lo));
   core::create_output_dir(m_comm, m_rc.output);
 
   io::Checkpointer ckpt(m_comm, m_rc.checkpoint_dir(), "continuum", m_rc.checkpoint_keep);
@@ -74,9 +116,6 @@ RunSummary Simulation::run() {
   double floor_removed = 0;   // mass the conservative floor took back from the layer so far
   long long cycle = 0;
   std::optional<io::Series> series;
-  Vec nat = solver.create_natural();
-  PetscInt lo = 0, hi = 0;
-  core::check_petsc(VecGetOwnershipRange(nat, &lo, &hi), "VecGetOwnershipRange");
 
   if (!m_rc.restart.empty()) {
     const io::CheckpointInfo info = ckpt.resolve(m_rc.restart);
@@ -137,6 +176,17 @@ RunSummary Simulation::run() {
     f.close();
     series.emplace(io::Series::reopen(m_comm, m_rc.results_path(), samples, "continuum", m_cfg));
     core::info(m_comm, "continuum: restarted from %s at cycle %lld, t = %.9g", info.path.c_str(), cycle, solver.time());
+  } else if (!initial_state.empty()) {
+    double* a = nullptr;
+    core::check_petsc(VecGetArray(nat, &a), "VecGetArray");
+    std::copy(initial_state.begin(), initial_state.end(), a);
+    core::check_petsc(VecRestoreArray(nat, &a), "VecRestoreArray");
+    solver.from_natural(nat);
+    solver.set_time(0.0);
+    mass0 = solver.totals().mass;
+    mass0_count = solver.mass_count().all;
+    series.emplace(io::Series::create(m_comm, m_rc.results_path(), "continuum", m_cfg));
+    core::info(m_comm, "continuum: initial state from %s (t = 0, cycle 0)", m_run.initial_state.c_str());
   } else {
     LayerSpec ls;
     ls.areal_density = m_scene.areal_density;

@@ -12,6 +12,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "continuum/observables.hpp"
 #include "continuum/options.hpp"
@@ -41,6 +42,10 @@ class Simulation {
 
  private:
   struct State;
+  // The local range [first, first + count) of the /state of -cont_initial_state, after checking that the file
+  // is a complete continuum checkpoint of the same box and grid. Collective; throws core::Error naming it.
+  std::vector<double> read_initial_state(const std::vector<std::uint64_t>& shape, std::uint64_t first,
+                                         std::uint64_t count) const;
   MPI_Comm m_comm;
   const core::Config& m_cfg;
   core::Scene m_scene;

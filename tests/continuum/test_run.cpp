@@ -289,10 +289,62 @@ TEST(Run, BadOptionsAreRejectedBeforeAnythingIsWritten) {
   expect_error({{"-cont_active_threshold", "0.5"}}, "-cont_active_threshold");  // the lid's density below the floor
   expect_error({{"-cont_active_margin", "-1"}}, "-cont_active_margin");
   expect_error({{"-cont_step_retries", "-1"}}, "-cont_step_retries");
-  expect_error({{"-cont_step_retries", "2.5"}}, "-cont_step_retries");          // not an integer
-  expect_error({{"-cont_restitution_law", "bizon"}}, "-cont_restitution_law");  // not a choice
+  expect_error({{"-cont_step_retries", "2.5"}}, "-cont_step_retries");               // not an integer
+  expect_error({{"-cont_restitution_law", "bizon"}}, "-cont_restitution_law");       // not a choice
+  expect_error({{"-cont_initial_state", dir + "/none.h5"}}, "-cont_initial_state");  // no such file
   expect_error({{"-cont_restitution_law", "bizon_thermal"}, {"-cont_hydrostatic_reconstruction", "true"}},
                "-cont_restitution_law");  // the hydrostatic faces assume the constant law
+}
+
+TEST(Run, InitialStateContinuesTheRunItWasTakenFrom) {
+  // -cont_initial_state: a run started from the checkpoint of cycle 3 of another run (t = 0, cycle 0) goes on
+  // as that run's cycles 4 and 5 did. Not to the bit: the plate's phase is computed from t = 0 instead of
+  // t = 3 periods (sin(omega t) differs in the last bits) and the step sequence starts afresh (its first
+  // step is not the one that followed the checkpoint). Measured here: z_cm differs by 6e-12 and 1.6e-11
+  // sigma, the final states by 2.9e-12 relative; the bounds (1e-8 sigma, 1e-8) are ~1000x above that and
+  // far below what a change of any option does (another Gamma moves z_cm by ~0.1 sigma). Also: a checkpoint of another
+  // box is refused, naming the option and the mismatch, and nothing is written.
+  const std::string dir = testsupport::scratch_dir("continuum_initial_state");
+  Opts a = base(dir + "/a");
+  a.push_back({"-transient_cycles", "5"});
+  a.push_back({"-average_cycles", "0"});
+  run(PETSC_COMM_WORLD, a);
+  const std::string from = dir + "/a/checkpoints/continuum-000000003.h5";
+  Opts b = base(dir + "/b");
+  b.push_back({"-transient_cycles", "2"});
+  b.push_back({"-average_cycles", "0"});
+  b.push_back({"-cont_initial_state", from});
+  b.push_back({"-cont_initial_noise", "0.3"});  // not used: the state comes from the file
+  run(PETSC_COMM_WORLD, b);
+  const auto za = read_column(PETSC_COMM_WORLD, dir + "/a/results.h5", "mean");
+  const auto zb = read_column(PETSC_COMM_WORLD, dir + "/b/results.h5", "mean");
+  ASSERT_EQ(za.size(), 5u);
+  ASSERT_EQ(zb.size(), 2u);
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(zb[i], za[3 + i], 1e-8) << "cycle " << 4 + i;
+  const auto ua = read_state(PETSC_COMM_WORLD, dir + "/a/checkpoints/continuum-000000005.h5");
+  const auto ub = read_state(PETSC_COMM_WORLD, dir + "/b/checkpoints/continuum-000000002.h5");
+  ASSERT_EQ(ua.size(), ub.size());
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < ua.size(); ++i) {
+    num = std::max(num, std::abs(ua[i] - ub[i]));
+    den = std::max(den, std::abs(ua[i]));
+  }
+  EXPECT_LT(num / den, 1e-8);
+  EXPECT_GT(num / den, 0.0) << "bit-identical: the test no longer checks what its comment says";
+  // The mass is the file's (the scene's 6 Lx Ly is not imposed): the drift series starts at zero.
+  EXPECT_LT(std::abs(read_column(PETSC_COMM_WORLD, dir + "/b/results.h5", "mass_drift").back()), 1e-10);
+
+  Opts c = base(dir + "/c");
+  for (auto& [k, v] : c)
+    if (k == "-lx") v = "12";
+  c.push_back({"-cont_initial_state", from});
+  try {
+    run(PETSC_COMM_WORLD, c);
+    ADD_FAILURE() << "accepted the checkpoint of another box";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("-cont_initial_state"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/c"));
 }
 
 TEST(Run, ManyStageSchemesTakeTheirLongerStepsAndAgree) {
