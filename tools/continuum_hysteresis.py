@@ -10,7 +10,8 @@ the largest solid fraction at the last sample, the x wavelength there, and the v
 last <psi^2> is above --pattern (default 1e-3 sigma^2, the saturated patterns of this model being 0.01–1)
 and its rate above --decay (default -0.05 per cycle: slower than that it would take > 100 cycles to lose a
 decade); "decays" when the rate is below --decay, "flat" once <psi^2> is below 1e-20 (the flow's round-off),
-"small" for a residue below --pattern that does not decay.
+"decayed" when it has lost six decades from its largest sample and no longer changes (a repeating state at
+round-off level), "small" for a residue below --pattern that does not decay.
 
   tools/continuum_hysteresis.py runs/cont-hyst/grow-2.3 runs/cont-hyst/from-2.3-gamma-* [--csv F --note "..."]
 """
@@ -52,6 +53,8 @@ def summarise(path, pattern=1e-3, decay=-0.05):
         rate = math.log(p[-1] / p[-11]) / 10.0
     if p[-1] < 1e-20:
         verdict = "flat"
+    elif p[-1] < 1e-6 * max(p):
+        verdict = "decayed"
     elif rate < decay:
         verdict = "decays"
     elif p[-1] > pattern:
