@@ -106,7 +106,8 @@ const core::ParamTable& options_table() {
                  Range::closed(0, 100000))
         .text("initial_state", "",
               "start from the state held by this continuum checkpoint (same box and grid; other options may "
-              "differ: continuation, hysteresis) at t = 0 instead of the slab; empty: the slab")
+              "differ: continuation, hysteresis) at t = 0 instead of the slab; empty: the slab (not read on restart)")
+        .restartable()
         .boolean("profiles", false, "accumulate vertical profiles n(z), T(z), u_z(z), z_cm at -cont_profile_phases")
         .integer("profile_phases", 8, "1", "phases per cycle of the profiles (0, 1/P, ...)", Range::closed(1, 1000))
         .real("profile_dz", 0.5, "sigma", "lab-frame bin of the profiles", Range::left_open(0, 100))

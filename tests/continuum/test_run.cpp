@@ -298,15 +298,15 @@ TEST(Run, BadOptionsAreRejectedBeforeAnythingIsWritten) {
 
 TEST(Run, InitialStateContinuesTheRunItWasTakenFrom) {
   // -cont_initial_state: a run started from the checkpoint of cycle 3 of another run (t = 0, cycle 0) goes on
-  // as that run's cycles 4 and 5 did. Not to the bit: the plate's phase is computed from t = 0 instead of
-  // t = 3 periods (sin(omega t) differs in the last bits) and the step sequence starts afresh (its first
-  // step is not the one that followed the checkpoint). Measured here: z_cm differs by 6e-12 and 1.6e-11
-  // sigma, the final states by 2.9e-12 relative; the bounds (1e-8 sigma, 1e-8) are ~1000x above that and
-  // far below what a change of any option does (another Gamma moves z_cm by ~0.1 sigma). Also: a checkpoint of another
-  // box is refused, naming the option and the mismatch, and nothing is written.
+  // as that run's cycles 4 to 6 did (2 cycles, then a restart to 3). Not to the bit: the plate's phase is computed from
+  // t = 0 instead of t = 3 periods (sin(omega t) differs in the last bits) and the step sequence starts afresh (its
+  // first step is not the one that followed the checkpoint). Measured here: z_cm differs by 6e-12, 1.6e-11 and 3e-12
+  // sigma, the final states by 3.4e-12 relative; the bounds (1e-8 sigma, 1e-8) are ~1000x above that and far below what
+  // a change of any option does (another Gamma moves z_cm by ~0.1 sigma). Also: a checkpoint of another box is refused,
+  // naming the option and the mismatch, and nothing is written.
   const std::string dir = testsupport::scratch_dir("continuum_initial_state");
   Opts a = base(dir + "/a");
-  a.push_back({"-transient_cycles", "5"});
+  a.push_back({"-transient_cycles", "6"});
   a.push_back({"-average_cycles", "0"});
   run(PETSC_COMM_WORLD, a);
   const std::string from = dir + "/a/checkpoints/continuum-000000003.h5";
@@ -318,11 +318,24 @@ TEST(Run, InitialStateContinuesTheRunItWasTakenFrom) {
   run(PETSC_COMM_WORLD, b);
   const auto za = read_column(PETSC_COMM_WORLD, dir + "/a/results.h5", "mean");
   const auto zb = read_column(PETSC_COMM_WORLD, dir + "/b/results.h5", "mean");
-  ASSERT_EQ(za.size(), 5u);
+  ASSERT_EQ(za.size(), 6u);
   ASSERT_EQ(zb.size(), 2u);
   for (int i = 0; i < 2; ++i) EXPECT_NEAR(zb[i], za[3 + i], 1e-8) << "cycle " << 4 + i;
-  const auto ua = read_state(PETSC_COMM_WORLD, dir + "/a/checkpoints/continuum-000000005.h5");
-  const auto ub = read_state(PETSC_COMM_WORLD, dir + "/b/checkpoints/continuum-000000002.h5");
+  // The mass is the file's (the scene's 6 Lx Ly is not imposed): the drift series starts at zero.
+  EXPECT_LT(std::abs(read_column(PETSC_COMM_WORLD, dir + "/b/results.h5", "mass_drift").back()), 1e-10);
+  // A restart of such a run needs no -cont_initial_state (it is not read on restart) and goes on from the
+  // run's own checkpoint: cycle 3 of b is a's cycle 6 to the same tolerance.
+  Opts b2 = base(dir + "/b");
+  b2.push_back({"-transient_cycles", "3"});
+  b2.push_back({"-average_cycles", "0"});
+  b2.push_back({"-cont_initial_noise", "0.3"});  // the run's own options, less -cont_initial_state
+  b2.push_back({"-restart", "latest"});
+  EXPECT_EQ(run(PETSC_COMM_WORLD, b2).cycles, 3);
+  const auto zb2 = read_column(PETSC_COMM_WORLD, dir + "/b/results.h5", "mean");
+  ASSERT_EQ(zb2.size(), 3u);
+  EXPECT_NEAR(zb2[2], za[5], 1e-8);
+  const auto ua = read_state(PETSC_COMM_WORLD, dir + "/a/checkpoints/continuum-000000006.h5");
+  const auto ub = read_state(PETSC_COMM_WORLD, dir + "/b/checkpoints/continuum-000000003.h5");
   ASSERT_EQ(ua.size(), ub.size());
   double num = 0, den = 0;
   for (std::size_t i = 0; i < ua.size(); ++i) {
@@ -331,8 +344,6 @@ TEST(Run, InitialStateContinuesTheRunItWasTakenFrom) {
   }
   EXPECT_LT(num / den, 1e-8);
   EXPECT_GT(num / den, 0.0) << "bit-identical: the test no longer checks what its comment says";
-  // The mass is the file's (the scene's 6 Lx Ly is not imposed): the drift series starts at zero.
-  EXPECT_LT(std::abs(read_column(PETSC_COMM_WORLD, dir + "/b/results.h5", "mass_drift").back()), 1e-10);
 
   Opts c = base(dir + "/c");
   for (auto& [k, v] : c)
