@@ -104,9 +104,9 @@ RunSummary Simulation::run() {
   PetscInt lo = 0, hi = 0;
   core::check_petsc(VecGetOwnershipRange(nat, &lo, &hi), "VecGetOwnershipRange");
   // -cont_initial_state is read (and checked) before anything is written.
-  std::vector<double> initial_state;
-  if (m_rc.restart.empty() && !m_run.initial_state.empty())
-    initial_state = read_initial_state(state_shape, std::uint64_t(lo), std::uint64_t(hi - lo));
+  const bool from_state = m_rc.restart.empty() && !m_run.initial_state.empty();
+  std::vector<double> initial_state;  // this rank's range (empty where it owns no cell: branch on from_state)
+  if (from_state) initial_state = read_initial_state(state_shape, std::uint64_t(lo), std::uint64_t(hi - lo));
   core::create_output_dir(m_comm, m_rc.output);
 
   io::Checkpointer ckpt(m_comm, m_rc.checkpoint_dir(), "continuum", m_rc.checkpoint_keep);
@@ -176,7 +176,7 @@ RunSummary Simulation::run() {
     f.close();
     series.emplace(io::Series::reopen(m_comm, m_rc.results_path(), samples, "continuum", m_cfg));
     core::info(m_comm, "continuum: restarted from %s at cycle %lld, t = %.9g", info.path.c_str(), cycle, solver.time());
-  } else if (!initial_state.empty()) {
+  } else if (from_state) {
     double* a = nullptr;
     core::check_petsc(VecGetArray(nat, &a), "VecGetArray");
     std::copy(initial_state.begin(), initial_state.end(), a);
