@@ -3,7 +3,7 @@
 
 Each argument is a shaker-continuum run directory (results.h5): the growth run and the runs started from its
 end state (-cont_initial_state). Per run: the setting (the restitution law, the dense-transport cap
--cont_nu_transport when set), f*, the box, Δz, Gamma, where it started (the directory of the checkpoint it was
+-cont_nu_transport when set), f*, the box, Δx, Δz, Gamma, where it started (the directory of the checkpoint it was
 continued from, a seeded mode, or the slab), <psi^2> at the first, tenth and last sample, the rate of
 <psi^2> per cycle over the last ten samples (log ratio / 10: ~0 for a saturated pattern, < 0 while it decays),
 the largest solid fraction at the last sample, the x wavelength there, and the verdict: "pattern" when the
@@ -24,7 +24,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import shakerio  # noqa: E402
 
-COLUMNS = ["run", "setting", "fstar", "lx", "ly", "dz", "gamma", "start", "psi2_first", "psi2_10", "psi2_last",
+COLUMNS = ["run", "setting", "fstar", "lx", "ly", "dx", "dz", "gamma", "start", "psi2_first", "psi2_10", "psi2_last",
            "cycles", "rate_last10", "nu_max_last", "wavelength_x_last", "verdict"]
 
 
@@ -62,7 +62,7 @@ def summarise(path, pattern=1e-3, decay=-0.05):
     else:
         verdict = "small"
     return {"run": os.path.basename(os.path.normpath(path)), "setting": setting, "fstar": cfg.get("fstar"),
-            "lx": cfg.get("lx"), "ly": cfg.get("ly"), "dz": cfg.get("cont_dz"), "gamma": cfg.get("gamma"),
+            "lx": cfg.get("lx"), "ly": cfg.get("ly"), "dx": cfg.get("cont_dx"), "dz": cfg.get("cont_dz"), "gamma": cfg.get("gamma"),
             "start": start, "psi2_first": p[0], "psi2_10": p[min(9, n - 1)], "psi2_last": p[-1], "cycles": n,
             "rate_last10": rate, "nu_max_last": s["nu_max"][-1] if "nu_max" in s else float("nan"),
             "wavelength_x_last": s["wavelength_x"][-1] if "wavelength_x" in s else float("nan"), "verdict": verdict}
