@@ -62,7 +62,8 @@ def summarise(path, pattern=1e-3, decay=-0.05):
     else:
         verdict = "small"
     return {"run": os.path.basename(os.path.normpath(path)), "setting": setting, "fstar": cfg.get("fstar"),
-            "lx": cfg.get("lx"), "ly": cfg.get("ly"), "dx": cfg.get("cont_dx"), "dz": cfg.get("cont_dz"), "gamma": cfg.get("gamma"),
+            "lx": cfg.get("lx"), "ly": cfg.get("ly"), "dx": cfg.get("cont_dx"), "dz": cfg.get("cont_dz"),
+            "gamma": cfg.get("gamma"),
             "start": start, "psi2_first": p[0], "psi2_10": p[min(9, n - 1)], "psi2_last": p[-1], "cycles": n,
             "rate_last10": rate, "nu_max_last": s["nu_max"][-1] if "nu_max" in s else float("nan"),
             "wavelength_x_last": s["wavelength_x"][-1] if "wavelength_x" in s else float("nan"), "verdict": verdict}

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <optional>
 #include <vector>
 
@@ -63,19 +62,8 @@ std::vector<double> Simulation::read_initial_state(const std::vector<std::uint64
                                                    std::uint64_t count) const {
   const std::string& path = m_run.initial_state;
   const std::string where = "-cont_initial_state " + path;
-  int there = 0;
-  if (core::comm_rank(m_comm) == 0) {
-    std::error_code ec;
-    there = std::filesystem::is_regular_file(path, ec) ? 1 : 0;
-  }
-  MPI_Bcast(&there, 1, MPI_INT, 0, m_comm);
-  if (!there) throw core::Error(where + ": no such file");
-  io::H5File f = io::H5File::open(m_comm, path, io::Mode::read);
-  if (!f.exists("/checkpoint") || !f.has_attr("/checkpoint", "complete") ||
-      f.attr_int("/checkpoint", "complete") != 1 || !f.exists("/state"))
-    throw core::Error(where + ": not a complete checkpoint (no /checkpoint@complete = 1 and /state)");
-  if (f.attr_string("/checkpoint", "model") != "continuum")
-    throw core::Error(where + ": written by model '" + f.attr_string("/checkpoint", "model") + "', not 'continuum'");
+  io::H5File f = io::open_model_checkpoint(m_comm, path, "continuum", where);
+  if (!f.exists("/state")) throw core::Error(where + " holds no /state");
   if (f.shape("/state") != shape) {
     std::string dims;
     for (auto d : f.shape("/state")) dims += (dims.empty() ? "" : " x ") + std::to_string(d);

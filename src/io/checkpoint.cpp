@@ -186,15 +186,38 @@ CheckpointInfo Checkpointer::resolve(const std::string& restart) const {
   return CheckpointInfo{restart, f.attr_int("/checkpoint", "counter")};
 }
 
-H5File open_checkpoint(MPI_Comm comm, const CheckpointInfo& info, const std::string& model,
-                       const core::Config& config) {
-  H5File f = H5File::open(comm, info.path, Mode::read);
-  const std::string where = "checkpoint " + info.path;
+namespace {
+
+// The checks every reader of a checkpoint makes: complete, and written by `model`.
+void check_model_checkpoint(const H5File& f, const std::string& model, const std::string& where) {
   if (!f.exists("/checkpoint") || !f.has_attr("/checkpoint", "complete") || f.attr_int("/checkpoint", "complete") != 1)
     throw core::Error(where + " is not a complete checkpoint");
   const std::string stored_model = f.attr_string("/checkpoint", "model");
   if (stored_model != model)
     throw core::Error(where + " was written by model '" + stored_model + "', not '" + model + "'");
+}
+
+}  // namespace
+
+H5File open_model_checkpoint(MPI_Comm comm, const std::string& path, const std::string& model,
+                             const std::string& where) {
+  int there = 0;
+  if (rank_of(comm) == 0) {
+    std::error_code ec;
+    there = fs::is_regular_file(path, ec) ? 1 : 0;
+  }
+  MPI_Bcast(&there, 1, MPI_INT, 0, comm);
+  if (!there) throw core::Error(where + ": no such file");
+  H5File f = H5File::open(comm, path, Mode::read);
+  check_model_checkpoint(f, model, where);
+  return f;
+}
+
+H5File open_checkpoint(MPI_Comm comm, const CheckpointInfo& info, const std::string& model,
+                       const core::Config& config) {
+  H5File f = H5File::open(comm, info.path, Mode::read);
+  const std::string where = "checkpoint " + info.path;
+  check_model_checkpoint(f, model, where);
   const long long counter = f.attr_int("/checkpoint", "counter");
   if (counter != info.counter)
     throw core::Error(where + " holds counter " + std::to_string(counter) + ", expected " +

@@ -73,4 +73,10 @@ class Checkpointer {
 // hold (declared after it was written) conflicts only if its current value is not the default.
 H5File open_checkpoint(MPI_Comm comm, const CheckpointInfo& info, const std::string& model, const core::Config& config);
 
+// Opens `path` for reading as a complete checkpoint of `model`, without comparing configurations (an initial
+// state taken from another run); throws core::Error starting with `where` if the file does not exist, is not a
+// complete checkpoint, or was written by another model. Collective.
+H5File open_model_checkpoint(MPI_Comm comm, const std::string& path, const std::string& model,
+                             const std::string& where);
+
 }  // namespace io
