@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.hpp"
+#include "core/exact_reduce.hpp"
 #include "core/rng.hpp"
 #include "core/units.hpp"
 
@@ -41,6 +43,28 @@ void InitialLayer::cell(int i, int j, int k, double* U) const {
   w.n = m_model.density_floor + filled * m_slab_n * f;
   w.T = m_spec.temperature;
   to_conserved(w, U);
+}
+
+void perturb_columns(MPI_Comm comm, std::span<double> local, std::uint64_t first, std::uint64_t columns,
+                     double amplitude, std::uint64_t seed) {
+  if (!(amplitude >= 0 && amplitude < 0.5)) throw core::Error("perturb_columns: amplitude outside [0, 0.5)");
+  if (first % ndof != 0 || local.size() % ndof != 0)
+    throw core::Error("perturb_columns: the range does not hold whole cells");
+  const core::Philox rng(seed, core::Stream::continuum_state_noise);
+  auto xi = [&](std::uint64_t cell) { return 2.0 * rng.uniforms(cell % columns, 0)[0] - 1.0; };
+  const std::uint64_t cell0 = first / ndof, cells = local.size() / ndof;
+  core::ExactSum sums[2];  // sum n, sum n xi
+  for (std::uint64_t c = 0; c < cells; ++c) {
+    const double n = local[ndof * c];
+    sums[0].add(n);
+    sums[1].add(n * xi(cell0 + c));
+  }
+  const std::vector<double> total = core::exact_allreduce(comm, sums);
+  const double mean = total[0] > 0 ? total[1] / total[0] : 0.0;
+  for (std::uint64_t c = 0; c < cells; ++c) {
+    const double f = 1.0 + amplitude * (xi(cell0 + c) - mean);
+    for (int d = 0; d < ndof; ++d) local[ndof * c + d] *= f;
+  }
 }
 
 }  // namespace continuum

@@ -7,7 +7,10 @@
 // index: a random lateral perturbation of relative amplitude a that keeps the total mass exact and is
 // the same on any number of ranks. (The column's z_cm is unchanged by it; the pattern grows from the
 // lateral pressure differences it creates.)
+#include <mpi.h>
+
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "continuum/kernels/model.hpp"
@@ -38,5 +41,15 @@ class InitialLayer {
   double m_depth = 0, m_slab_n = 0;
   std::vector<double> m_factor;  // per column
 };
+
+// The perturbation of a loaded state (-cont_initial_state_noise): every cell of column c (global column
+// index i + nx j) has its conserved values (n, n u, E) multiplied by f_c = 1 + a (xi_c - xi_w), xi_c uniform
+// in [-1, 1) from Philox (seed, Stream::continuum_state_noise) keyed by c, and xi_w the mass-weighted mean
+// sum n xi_c / sum n over the whole grid, so that the total mass is kept (to rounding) and u and T of every
+// cell are unchanged. `local` is this rank's range [first, first + size) of the state in natural order
+// (nz x ny x nx x ndof); the weighted mean is an exact sum (core::ExactSum), so the result is the same bits
+// on any rank count. Collective over comm. Requires 0 <= a < 0.5 (f_c > 0).
+void perturb_columns(MPI_Comm comm, std::span<double> local, std::uint64_t first, std::uint64_t columns,
+                     double amplitude, std::uint64_t seed);
 
 }  // namespace continuum

@@ -108,6 +108,12 @@ const core::ParamTable& options_table() {
               "start from the state held by this continuum checkpoint (same box and grid; other options may "
               "differ: continuation, hysteresis) at t = 0 instead of the slab; empty: the slab (not read on restart)")
         .restartable()
+        .real("initial_state_noise", 0, "1",
+              "relative amplitude of a random column perturbation of the -cont_initial_state state (each column's "
+              "n, n u, E scaled by one factor: u and T kept, the total mass kept; from -seed), to break the "
+              "state's symmetry in a continuation; 0: the state as stored (not used on restart)",
+              Range::right_open(0, 0.5))
+        .restartable()
         .boolean("profiles", false, "accumulate vertical profiles n(z), T(z), u_z(z), z_cm at -cont_profile_phases")
         .integer("profile_phases", 8, "1", "phases per cycle of the profiles (0, 1/P, ...)", Range::closed(1, 1000))
         .real("profile_dz", 0.5, "sigma", "lab-frame bin of the profiles", Range::left_open(0, 100))
@@ -255,6 +261,10 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   r.initial_temperature = c.real("cont_initial_temperature");
   r.initial_noise = c.real("cont_initial_noise");
   r.initial_state = c.text("cont_initial_state");
+  r.initial_state_noise = c.real("cont_initial_state_noise");
+  if (r.initial_state_noise > 0 && r.initial_state.empty())
+    throw core::Error("option -cont_initial_state_noise = " + c.text("cont_initial_state_noise") +
+                      " perturbs a loaded state: it needs -cont_initial_state");
   r.profiles = c.boolean("cont_profiles");
   r.floor_conserve = c.boolean("cont_floor_conserve");
   r.profile_phases = static_cast<int>(c.integer("cont_profile_phases"));

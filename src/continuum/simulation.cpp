@@ -168,13 +168,17 @@ RunSummary Simulation::run() {
     double* a = nullptr;
     core::check_petsc(VecGetArray(nat, &a), "VecGetArray");
     std::copy(initial_state.begin(), initial_state.end(), a);
+    if (m_run.initial_state_noise > 0)
+      perturb_columns(m_comm, std::span<double>(a, std::size_t(hi - lo)), std::uint64_t(lo),
+                      std::uint64_t(st.cells[0]) * std::uint64_t(st.cells[1]), m_run.initial_state_noise, m_scene.seed);
     core::check_petsc(VecRestoreArray(nat, &a), "VecRestoreArray");
     solver.from_natural(nat);
     solver.set_time(0.0);
     mass0 = solver.totals().mass;
     mass0_count = solver.mass_count().all;
     series.emplace(io::Series::create(m_comm, m_rc.results_path(), "continuum", m_cfg));
-    core::info(m_comm, "continuum: initial state from %s (t = 0, cycle 0)", m_run.initial_state.c_str());
+    core::info(m_comm, "continuum: initial state from %s (t = 0, cycle 0%s)", m_run.initial_state.c_str(),
+               m_run.initial_state_noise > 0 ? ", columns perturbed" : "");
   } else {
     LayerSpec ls;
     ls.areal_density = m_scene.areal_density;

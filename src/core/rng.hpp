@@ -25,6 +25,7 @@ enum class Stream : std::uint64_t {
   continuum_initial = 5,
   pattern_test = 6,
   fit = 7,
+  continuum_state_noise = 8,
 };
 
 class Philox {

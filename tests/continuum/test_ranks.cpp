@@ -3,9 +3,13 @@
 // ghosted neighbourhood with a fixed operation order and the step size from a max-reduction (exact),
 // so the match is bit for bit -- stricter than the required 1e-12 relative.
 #include <gtest/gtest.h>
+#include <mpi.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
+#include "continuum/initial_condition.hpp"
 #include "core/rng.hpp"
 #include "solver_fixtures.hpp"
 #include "support/mpi_test.hpp"
@@ -172,4 +176,73 @@ TEST(Ranks, RejectedStepsAreRankIndependent) {
   if (testsupport::rank() == 0) {
     EXPECT_EQ(w, m);
   }
+}
+
+TEST(Ranks, LoadedStatePerturbationKeepsMassVelocityAndTemperatureOnAnyRankCount) {
+  // continuum::perturb_columns (-cont_initial_state_noise) on a state of 5 x 3 columns x 7 planes in natural
+  // order, once on each rank alone over the whole state and once split over the world's ranks at a cell
+  // that is not a column boundary: the same bits (the weighted mean is an exact sum). Each cell's u and T are
+  // kept (the factor multiplies n, n u and E alike: ratios to 4 ulp), the total mass is kept to rounding
+  // (1e-14 relative: one multiplication per cell), every cell of a column has its column's factor, and the
+  // factors spread over (1 - 2a, 1 + 2a) with a standard deviation near a / sqrt(3) (15 columns: within 50 %).
+  const int nx = 5, ny = 3, nz = 7, dof = continuum::ndof;
+  const std::uint64_t columns = nx * ny, cells = columns * nz;
+  const core::Philox rng(11, core::Stream::pattern_test);
+  std::vector<double> state(cells * dof);
+  for (std::uint64_t c = 0; c < cells; ++c) {
+    const auto r = rng.uniforms(c, 0);
+    const double n = 0.05 + r[0], ux = r[1] - 0.5, uy = r[2] - 0.5, uz = r[3] - 0.5, T = 0.2 + r[0] * r[1];
+    const double w[dof] = {n, n * ux, n * uy, n * uz, n * (0.5 * (ux * ux + uy * uy + uz * uz) + 1.5 * T)};
+    std::copy(w, w + dof, state.begin() + std::ptrdiff_t(c * dof));
+  }
+  const double a = 0.1;
+  std::vector<double> self = state;
+  continuum::perturb_columns(MPI_COMM_SELF, self, 0, columns, a, 7);
+
+  int rank = 0, size = 1;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  MPI_Comm_size(PETSC_COMM_WORLD, &size);
+  std::vector<int> counts(size), displs(size);
+  for (int r = 0; r < size; ++r) {  // cell boundaries 0, 38, 76, ... (38 = 2 columns of 15 + 8 cells)
+    const std::uint64_t lo = std::min<std::uint64_t>(cells, 38u * r), hi = r + 1 == size ? cells : 38u * (r + 1);
+    displs[r] = int(lo * dof);
+    counts[r] = int((std::max(hi, lo) - lo) * dof);
+  }
+  std::vector<double> mine(state.begin() + displs[rank], state.begin() + displs[rank] + counts[rank]);
+  continuum::perturb_columns(PETSC_COMM_WORLD, mine, std::uint64_t(displs[rank]), columns, a, 7);
+  std::vector<double> world(state.size());
+  MPI_Allgatherv(mine.data(), counts[rank], MPI_DOUBLE, world.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                 PETSC_COMM_WORLD);
+  EXPECT_EQ(world, self) << "the split changed the bits";
+
+  double m0 = 0, m1 = 0;
+  std::vector<double> factor(columns, 0.0);
+  for (std::uint64_t c = 0; c < cells; ++c) {
+    const double* u = &state[c * dof];
+    const double* v = &self[c * dof];
+    m0 += u[0];
+    m1 += v[0];
+    const double f = v[0] / u[0];
+    for (int d = 1; d < dof; ++d)
+      EXPECT_NEAR(v[d], f * u[d], 4e-16 * std::abs(f * u[d])) << "cell " << c << " dof " << d;
+    if (c < columns)
+      factor[c] = f;
+    else
+      EXPECT_NEAR(f, factor[c % columns], 4e-16) << "cell " << c << ": not its column's factor";
+  }
+  EXPECT_NEAR(m1, m0, 1e-14 * m0);
+  double s1 = 0, s2 = 0;
+  for (double f : factor) {
+    EXPECT_GT(f, 1 - 2 * a);
+    EXPECT_LT(f, 1 + 2 * a);
+    s1 += f;
+    s2 += f * f;
+  }
+  const double sd = std::sqrt(s2 / double(columns) - (s1 / double(columns)) * (s1 / double(columns)));
+  EXPECT_GT(sd, 0.5 * a / std::sqrt(3.0));
+  EXPECT_LT(sd, 1.5 * a / std::sqrt(3.0));
+  // Amplitude 0 leaves the state as it is.
+  std::vector<double> same = state;
+  continuum::perturb_columns(MPI_COMM_SELF, same, 0, columns, 0.0, 7);
+  EXPECT_EQ(same, state);
 }

@@ -289,9 +289,11 @@ TEST(Run, BadOptionsAreRejectedBeforeAnythingIsWritten) {
   expect_error({{"-cont_active_threshold", "0.5"}}, "-cont_active_threshold");  // the lid's density below the floor
   expect_error({{"-cont_active_margin", "-1"}}, "-cont_active_margin");
   expect_error({{"-cont_step_retries", "-1"}}, "-cont_step_retries");
-  expect_error({{"-cont_step_retries", "2.5"}}, "-cont_step_retries");               // not an integer
-  expect_error({{"-cont_restitution_law", "bizon"}}, "-cont_restitution_law");       // not a choice
-  expect_error({{"-cont_initial_state", dir + "/none.h5"}}, "-cont_initial_state");  // no such file
+  expect_error({{"-cont_step_retries", "2.5"}}, "-cont_step_retries");                 // not an integer
+  expect_error({{"-cont_restitution_law", "bizon"}}, "-cont_restitution_law");         // not a choice
+  expect_error({{"-cont_initial_state", dir + "/none.h5"}}, "-cont_initial_state");    // no such file
+  expect_error({{"-cont_initial_state_noise", "0.01"}}, "-cont_initial_state_noise");  // no state to perturb
+  expect_error({{"-cont_initial_state_noise", "0.5"}}, "-cont_initial_state_noise");   // a factor could reach 0
   expect_error({{"-cont_restitution_law", "bizon_thermal"}, {"-cont_hydrostatic_reconstruction", "true"}},
                "-cont_restitution_law");  // the hydrostatic faces assume the constant law
 }
@@ -344,6 +346,22 @@ TEST(Run, InitialStateContinuesTheRunItWasTakenFrom) {
   }
   EXPECT_LT(num / den, 1e-8);
   EXPECT_GT(num / den, 0.0) << "bit-identical: the test no longer checks what its comment says";
+
+  // -cont_initial_state_noise perturbs the loaded columns: the flat layer of cycle 3 (its lateral structure
+  // decays, <psi^2> 1.7e-12 sigma^2 at cycle 4) gets a 5 % column perturbation again, and one cycle later <psi^2>
+  // is 8.3e-6 (measured; a 1 % perturbation of the slab gave 7.8e-7 at cycle 1 of run a): the bound, 1000x the
+  // unperturbed value, fails if the option is ignored. The mass is the perturbed state's from the start.
+  Opts d = base(dir + "/d");
+  d.push_back({"-transient_cycles", "1"});
+  d.push_back({"-average_cycles", "0"});
+  d.push_back({"-cont_initial_state", from});
+  d.push_back({"-cont_initial_state_noise", "0.05"});
+  run(PETSC_COMM_WORLD, d);
+  const auto pa = read_column(PETSC_COMM_WORLD, dir + "/a/results.h5", "psi2");
+  const auto pd = read_column(PETSC_COMM_WORLD, dir + "/d/results.h5", "psi2");
+  ASSERT_EQ(pd.size(), 1u);
+  EXPECT_GT(pd[0], 1e3 * pa[3]) << pd[0] << " against " << pa[3];
+  EXPECT_LT(std::abs(read_column(PETSC_COMM_WORLD, dir + "/d/results.h5", "mass_drift").back()), 1e-10);
 
   Opts c = base(dir + "/c");
   for (auto& [k, v] : c)
