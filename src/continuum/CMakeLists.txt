@@ -2,6 +2,7 @@
 add_library(shaker_continuum
   boundary.cpp
   field_writer.cpp
+  grain_state.cpp
   initial_condition.cpp
   observables.cpp
   options.cpp

@@ -108,8 +108,14 @@ const core::ParamTable& options_table() {
               "start from the state held by this continuum checkpoint (same box and grid; other options may "
               "differ: continuation, hysteresis) at t = 0 instead of the slab; empty: the slab (not read on restart)")
         .restartable()
+        .text("initial_md", "",
+              "start at t = 0 from the grains of this MD checkpoint (same lx, ly; taken at a cycle boundary, so at "
+              "the plate phase of t = 0), deposited on the grid in the plate frame (docs/continuum.md \"From the "
+              "MD's state\"); empty: none (not read on restart)")
+        .restartable()
         .real("initial_state_noise", 0, "1",
-              "relative amplitude of a random column perturbation of the -cont_initial_state state (each column's "
+              "relative amplitude of a random column perturbation of the -cont_initial_state or -cont_initial_md state "
+              "(each column's "
               "n, n u, E scaled by one factor: u and T kept, the total mass kept; from -seed), to break the "
               "state's symmetry in a continuation; 0: the state as stored (not used on restart)",
               Range::right_open(0, 0.5))
@@ -261,10 +267,13 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   r.initial_temperature = c.real("cont_initial_temperature");
   r.initial_noise = c.real("cont_initial_noise");
   r.initial_state = c.text("cont_initial_state");
+  r.initial_md = c.text("cont_initial_md");
+  if (!r.initial_md.empty() && !r.initial_state.empty())
+    throw core::Error("options -cont_initial_md and -cont_initial_state both give the initial state: give one");
   r.initial_state_noise = c.real("cont_initial_state_noise");
-  if (r.initial_state_noise > 0 && r.initial_state.empty())
+  if (r.initial_state_noise > 0 && r.initial_state.empty() && r.initial_md.empty())
     throw core::Error("option -cont_initial_state_noise = " + c.text("cont_initial_state_noise") +
-                      " perturbs a loaded state: it needs -cont_initial_state");
+                      " perturbs a loaded state: it needs -cont_initial_state or -cont_initial_md");
   r.profiles = c.boolean("cont_profiles");
   r.floor_conserve = c.boolean("cont_floor_conserve");
   r.profile_phases = static_cast<int>(c.integer("cont_profile_phases"));

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "continuum/field_writer.hpp"
+#include "continuum/grain_state.hpp"
 #include "continuum/initial_condition.hpp"
 #include "core/error.hpp"
 #include "core/log.hpp"
@@ -80,6 +81,56 @@ std::vector<double> Simulation::read_initial_state(const std::vector<std::uint64
   return f.read_range<double>("/state", first, count);
 }
 
+std::vector<double> Simulation::read_initial_md(std::uint64_t first, std::uint64_t count) const {
+  const std::string& path = m_run.initial_md;
+  const std::string where = "-cont_initial_md " + path;
+  io::H5File f = io::open_model_checkpoint(m_comm, path, "md", where);
+  const core::Config stored = io::read_config(f, m_cfg);
+  for (const char* name : {"lx", "ly"})
+    if (!stored.has(name) || stored.text(name) != m_cfg.text(name))
+      throw core::Error(where + ": written with -" + name + " " + (stored.has(name) ? stored.text(name) : "?") +
+                        ", this run has " + m_cfg.text(name));
+  // The MD's own drive (it may differ from this run's): its plate position and velocity at the snapshot.
+  core::Config md_cfg = m_cfg;
+  for (const char* name : {"areal_density", "pour_fraction", "fstar", "gamma"})
+    if (stored.has(name)) md_cfg.set(name, stored.text(name));
+  const core::Scene md = core::Scene::from_config(md_cfg);
+  const double t = f.attr_double("/checkpoint", "time");
+  const double cycles = t / md.period;
+  if (std::abs(cycles - std::round(cycles)) > 1e-9 * std::max(1.0, cycles))
+    throw core::Error(where + ": taken at t = " + std::to_string(t) + ", not at a cycle boundary (phase 0)");
+  const auto state = f.read_all<double>("/particles/state");          // x y z vx vy vz t, at each grain's last event
+  const auto riding = f.read_all<std::int64_t>("/particles/riding");  // 1: rides the plate since its t
+  f.close();
+  const double zp = md.plate_z(t), vp = md.plate_v(t);
+  std::vector<Grain> grains(riding.size());
+  for (std::size_t i = 0; i < grains.size(); ++i) {
+    const double* s = &state[7 * i];
+    const double tau = t - s[6];
+    Grain& g = grains[i];
+    if (riding[i] != 0) {  // moved with the plate since its stamp, at the plate's velocity
+      g = {s[0], s[1], s[2] - md.plate_z(s[6]), 0.0, 0.0, 0.0};
+    } else {  // free flight under g = 1
+      g = {s[0] + s[3] * tau, s[1] + s[4] * tau, s[2] + s[5] * tau - 0.5 * tau * tau - zp, s[3], s[4], s[5] - tau - vp};
+    }
+  }
+  const auto& st = m_run.solver;
+  GrainGrid grid;
+  grid.nx = st.cells[0];
+  grid.ny = st.cells[1];
+  grid.nz = st.cells[2];
+  grid.dx = st.model.spacing[0];
+  grid.dy = st.model.spacing[1];
+  grid.dz = st.model.spacing[2];
+  grid.density_floor = st.model.density_floor;
+  grid.temperature_floor = st.model.temperature_floor;
+  try {
+    return grain_state(grains, grid, first, count);
+  } catch (const core::Error& e) {
+    throw core::Error(where + ": " + e.what());
+  }
+}
+
 RunSummary Simulation::run() {
   core::Stopwatch wall;
   Solver& solver = *m_solver;
@@ -92,9 +143,12 @@ RunSummary Simulation::run() {
   PetscInt lo = 0, hi = 0;
   core::check_petsc(VecGetOwnershipRange(nat, &lo, &hi), "VecGetOwnershipRange");
   // -cont_initial_state is read (and checked) before anything is written.
-  const bool from_state = m_rc.restart.empty() && !m_run.initial_state.empty();
+  const bool from_state = m_rc.restart.empty() && (!m_run.initial_state.empty() || !m_run.initial_md.empty());
   std::vector<double> initial_state;  // this rank's range (empty where it owns no cell: branch on from_state)
-  if (from_state) initial_state = read_initial_state(state_shape, std::uint64_t(lo), std::uint64_t(hi - lo));
+  if (from_state && !m_run.initial_state.empty())
+    initial_state = read_initial_state(state_shape, std::uint64_t(lo), std::uint64_t(hi - lo));
+  else if (from_state)
+    initial_state = read_initial_md(std::uint64_t(lo) / ndof, std::uint64_t(hi - lo) / ndof);
   core::create_output_dir(m_comm, m_rc.output);
 
   io::Checkpointer ckpt(m_comm, m_rc.checkpoint_dir(), "continuum", m_rc.checkpoint_keep);
@@ -177,7 +231,9 @@ RunSummary Simulation::run() {
     mass0 = solver.totals().mass;
     mass0_count = solver.mass_count().all;
     series.emplace(io::Series::create(m_comm, m_rc.results_path(), "continuum", m_cfg));
-    core::info(m_comm, "continuum: initial state from %s (t = 0, cycle 0%s)", m_run.initial_state.c_str(),
+    core::info(m_comm, "continuum: initial state from %s %s (t = 0, cycle 0%s)",
+               m_run.initial_md.empty() ? "checkpoint" : "the grains of MD checkpoint",
+               (m_run.initial_md.empty() ? m_run.initial_state : m_run.initial_md).c_str(),
                m_run.initial_state_noise > 0 ? ", columns perturbed" : "");
   } else {
     LayerSpec ls;

@@ -46,6 +46,10 @@ class Simulation {
   // is a complete continuum checkpoint of the same box and grid. Collective; throws core::Error naming it.
   std::vector<double> read_initial_state(const std::vector<std::uint64_t>& shape, std::uint64_t first,
                                          std::uint64_t count) const;
+  // The local range [first, first + count) (values, ndof per cell) of the state made from the grains of the
+  // MD checkpoint -cont_initial_md (grain_state.hpp), after checking that it is a complete MD checkpoint of
+  // the same lx, ly, taken at the plate phase of t = 0, with every grain inside the grid. Collective.
+  std::vector<double> read_initial_md(std::uint64_t first, std::uint64_t count) const;
   MPI_Comm m_comm;
   const core::Config& m_cfg;
   core::Scene m_scene;

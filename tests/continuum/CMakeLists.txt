@@ -1,5 +1,6 @@
 # Continuum tests (docs/continuum.md lists what each one checks and why its tolerance).
-shaker_gtest(test_continuum_unit SOURCES test_closures.cpp test_kernel.cpp test_initial.cpp LIBS shaker_continuum)
+shaker_gtest(test_continuum_unit SOURCES test_closures.cpp test_kernel.cpp test_initial.cpp test_grain_state.cpp
+             LIBS shaker_continuum)
 add_mpi_test(NAME continuum.closures NP 1 COMMAND test_continuum_unit LABELS unit)
 
 shaker_gtest(test_continuum_verification SOURCES test_convergence.cpp test_dynamics.cpp LIBS shaker_continuum)
@@ -8,7 +9,7 @@ add_mpi_test(NAME continuum.convergence NP 1 COMMAND test_continuum_verification
 add_mpi_test(NAME continuum.dynamics NP 1 COMMAND test_continuum_verification
              --gtest_filter=Conservation.*:HomogeneousCooling.*:SoundWaves.* LABELS verification)
 
-shaker_gtest(test_continuum_mpi SOURCES test_ranks.cpp test_run.cpp LIBS shaker_continuum)
+shaker_gtest(test_continuum_mpi SOURCES test_ranks.cpp test_run.cpp LIBS shaker_continuum shaker_md)
 add_mpi_test(NAME continuum.ranks NP 2 COMMAND test_continuum_mpi --gtest_filter=Ranks.* LABELS regression)
 add_mpi_test(NAME continuum.restart NP 2 COMMAND test_continuum_mpi --gtest_filter=Run.* LABELS regression)
 

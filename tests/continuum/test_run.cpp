@@ -17,6 +17,7 @@
 #include "core/run_control.hpp"
 #include "core/scene.hpp"
 #include "io/h5file.hpp"
+#include "md/run.hpp"
 #include "support/mpi_test.hpp"
 
 namespace {
@@ -374,6 +375,72 @@ TEST(Run, InitialStateContinuesTheRunItWasTakenFrom) {
     EXPECT_NE(std::string(e.what()).find("-cont_initial_state"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(dir + "/c"));
+}
+
+TEST(Run, InitialMdStartsFromTheGrainsOfAnMdCheckpoint) {
+  // -cont_initial_md: a run of 0 cycles from the MD checkpoint of cycle 2 of a small MD layer (8 x 6, 4 grains
+  // per sigma^2: 192 grains, where this scene's slab would hold 6 per sigma^2, 288) writes its initial state
+  // (the checkpoint of cycle 0). It holds the MD's grains: mass 192 plus the floor's (to rounding), and its
+  // centre of mass above the plate is the MD's own `layer_height` of that instant (computed by the engine from
+  // the grains, not by the deposit): measured 2.2e-4 sigma apart at dz = 0.25 (the deposit puts mass at cell
+  // centres: an error of order dz^2; the floor's share is 4e-8), bound 2e-3 (dz^2 / 32). A wrong frame (the
+  // plate at z = A = 1.7 sigma) or a grain not advanced to the checkpoint's time would be off by far more.
+  // Refused, naming the option, with nothing written: with -cont_initial_state as well, a checkpoint of another
+  // box, a continuum checkpoint.
+  const std::string dir = testsupport::scratch_dir("continuum_initial_md");
+  int rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  if (rank == 0) {  // the MD runs on one rank
+    core::Config c;
+    for (const core::ParamTable* t : md::tables())
+      for (const auto& s : t->specs()) c.add(core::parse_value(s, s.default_value, false));
+    for (const auto& [k, v] : Opts{{"lx", "8"},
+                                   {"ly", "6"},
+                                   {"areal_density", "4"},
+                                   {"transient_cycles", "3"},
+                                   {"average_cycles", "0"},
+                                   {"output", dir + "/md"},
+                                   {"progress_interval", "1000"},
+                                   {"md_checkpoint_every", "1"}})
+      c.set(k, v);
+    ASSERT_TRUE(md::run(MPI_COMM_SELF, c).completed);
+  }
+  MPI_Barrier(PETSC_COMM_WORLD);
+  const std::string from = dir + "/md/checkpoints/md-000000002.h5";
+  Opts a = base(dir + "/a");
+  a.push_back({"-transient_cycles", "0"});
+  a.push_back({"-average_cycles", "0"});
+  a.push_back({"-cont_dz", "0.25"});
+  a.push_back({"-cont_initial_md", from});
+  run(PETSC_COMM_WORLD, a);
+  const auto u = read_state(PETSC_COMM_WORLD, dir + "/a/checkpoints/continuum-000000000.h5");
+  ASSERT_EQ(u.size(), 80u * 3 * 4 * 5);
+  double mass = 0, mz = 0;
+  for (std::size_t c = 0; c < u.size() / 5; ++c) {
+    mass += u[5 * c] * 2 * 2 * 0.25;  // cells of 2 x 2 x 0.25 sigma, natural order (k slowest)
+    mz += u[5 * c] * 2 * 2 * 0.25 * ((double(c / 12) + 0.5) * 0.25);
+  }
+  EXPECT_NEAR(mass, 192 + 1e-9 * 8 * 6 * 20, 1e-10);
+  io::H5File f = io::H5File::open(PETSC_COMM_WORLD, dir + "/md/results.h5", io::Mode::read);
+  const auto h = f.read_all<double>("/series/layer_height");
+  f.close();
+  ASSERT_EQ(h.size(), 3u);
+  EXPECT_NEAR(mz / mass, h[1], 2e-3);
+
+  auto refused = [&](const std::string& sub, Opts extra) {
+    Opts b = base(dir + "/" + sub);
+    b.insert(b.end(), extra.begin(), extra.end());
+    try {
+      run(PETSC_COMM_WORLD, b);
+      ADD_FAILURE() << "accepted " << sub;
+    } catch (const core::Error& e) {
+      EXPECT_NE(std::string(e.what()).find("-cont_initial_md"), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir + "/" + sub)) << sub;
+  };
+  refused("both", {{"-cont_initial_md", from}, {"-cont_initial_state", dir + "/a/checkpoints/continuum-000000001.h5"}});
+  refused("other_box", {{"-cont_initial_md", from}, {"-lx", "12"}});
+  refused("not_md", {{"-cont_initial_md", dir + "/a/checkpoints/continuum-000000001.h5"}});
 }
 
 TEST(Run, ManyStageSchemesTakeTheirLongerStepsAndAgree) {

@@ -1,0 +1,43 @@
+#pragma once
+// A continuum state from grains (-cont_initial_md: the MD's state as the continuum's initial condition,
+// docs/continuum.md "From the MD's state").
+//
+// The grains are given in the plate frame (z measured from the plate, velocities relative to it). Each
+// grain's mass is spread over the z planes its sphere (diameter sigma) crosses, in proportion to the
+// sphere's volume in each plane (exact, so every column holds its grains' count), and laterally into the
+// column of its centre (nearest grid point, as the pattern analysis bins z_cm). The velocity u and the
+// temperature T of a cell come from a window of the column's grains: those with centres within
+// `window` of the cell's centre height (u their mean velocity, T = <|v - u|^2>/3); with fewer than two
+// grains there, those of the whole column; with fewer than two there, all grains. So n is exact while u
+// and T are smoothed over about a grain diameter (a cell of 2 x 2 x 0.25 sigma at n ~ 1 holds ~1 grain:
+// a per-cell velocity variance would be noise), and momentum and energy are those of the smoothed fields,
+// not the grains' sums (docs/continuum.md states the difference).
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace continuum {
+
+struct Grain {
+  double x = 0, y = 0, z = 0;     // z: the centre's height above the plate [sigma]
+  double vx = 0, vy = 0, vz = 0;  // relative to the plate
+};
+
+struct GrainGrid {
+  int nx = 1, ny = 1, nz = 1;
+  double dx = 1, dy = 1, dz = 1;  // lx = nx dx, ly = ny dy (periodic), height = nz dz
+  double window = 1.0;            // half-height of the u, T window [sigma]
+  double density_floor = 1e-9;    // added to every cell (the near vacuum)
+  double temperature_floor = 1e-6;
+};
+
+// Conserved values (n, n u, E; ndof per cell) of cells [first, first + count) of the natural order (x
+// fastest, then y, then z). Grains must lie inside the box: 0.5 <= z <= height - 0.5 to 1e-9 sigma (else
+// core::Error); x and y are wrapped into the periodic box.
+std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& grid, std::uint64_t first,
+                                std::uint64_t count);
+
+// The fraction of a sphere of diameter 1 centred at height zc that lies between the planes a < b.
+double sphere_slab_fraction(double zc, double a, double b);
+
+}  // namespace continuum

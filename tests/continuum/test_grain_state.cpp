@@ -1,0 +1,129 @@
+// The continuum state made from grains (continuum/grain_state.hpp, -cont_initial_md): the sphere-slab
+// weights against quadrature, every column's mass exact, the velocity and temperature of the window, the
+// fallbacks, and grains outside the grid refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "continuum/grain_state.hpp"
+#include "continuum/kernels/model.hpp"
+#include "core/error.hpp"
+#include "core/rng.hpp"
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+// Midpoint quadrature of the sphere's cross-section pi (1/4 - d^2) between a and b, over its volume pi/6.
+double slab_by_quadrature(double zc, double a, double b) {
+  const int m = 200000;
+  double s = 0;
+  for (int q = 0; q < m; ++q) {
+    const double z = a + (b - a) * (q + 0.5) / m, d = z - zc;
+    if (std::abs(d) < 0.5) s += pi * (0.25 - d * d);
+  }
+  return s * (b - a) / m / (pi / 6.0);
+}
+
+continuum::GrainGrid grid() {
+  continuum::GrainGrid g;
+  g.nx = 4;
+  g.ny = 3;
+  g.nz = 40;
+  g.dx = 2;
+  g.dy = 2;
+  g.dz = 0.25;
+  return g;
+}
+
+}  // namespace
+
+TEST(GrainState, SphereSlabFractionMatchesQuadrature) {
+  // The closed form against quadrature (error of the midpoint rule with 2e5 points: < 1e-9 here), the whole
+  // sphere, halves, and the partition of unity over planes of any thickness.
+  EXPECT_DOUBLE_EQ(continuum::sphere_slab_fraction(1.0, 0.0, 2.0), 1.0);
+  EXPECT_DOUBLE_EQ(continuum::sphere_slab_fraction(1.0, 0.0, 1.0), 0.5);
+  for (auto [zc, a, b] : {std::array{0.7, 0.5, 0.75}, std::array{0.7, 0.9, 1.3}, std::array{2.1, 1.55, 1.62}})
+    EXPECT_NEAR(continuum::sphere_slab_fraction(zc, a, b), slab_by_quadrature(zc, a, b), 1e-9) << zc << " " << a;
+  for (double dz : {0.125, 0.25, 0.3, 0.5, 1.0}) {
+    double s = 0;
+    for (int k = 0; k < 40; ++k) s += continuum::sphere_slab_fraction(3.1234, k * dz, (k + 1) * dz);
+    EXPECT_NEAR(s, 1.0, 1e-14) << dz;
+  }
+}
+
+TEST(GrainState, EveryColumnHoldsItsGrainsAndTheLayersCentreOfMass) {
+  // 300 random grains (x, y anywhere, also outside the box: wrapped) between 0.5 and 6 sigma: each column's
+  // sum of n dV is its count of grains plus the floor's mass (to rounding, 1e-12), on any split of the range
+  // (two calls covering it give the same values as one); the deposited centre of mass of the whole layer is
+  // the grains' mean height to O(dz^2) (cell centres; bound dz^2 / 12 = 5e-3).
+  const continuum::GrainGrid g = grid();
+  const core::Philox rng(5, core::Stream::pattern_test);
+  std::vector<continuum::Grain> grains(300);
+  std::vector<double> count(12, 0.0);
+  double zmean = 0;
+  for (std::size_t q = 0; q < grains.size(); ++q) {
+    const auto r = rng.uniforms(q, 0);
+    grains[q] = {24 * r[0] - 8, 18 * r[1] - 6, 0.5 + 5.5 * r[2], r[3] - 0.5, 0.1, -0.2};
+    const double x = grains[q].x - 8 * std::floor(grains[q].x / 8), y = grains[q].y - 6 * std::floor(grains[q].y / 6);
+    count[std::size_t(int(x / 2) + 4 * int(y / 2))] += 1;
+    zmean += grains[q].z / 300.0;
+  }
+  const std::uint64_t cells = 12 * 40;
+  const auto all = continuum::grain_state(grains, g, 0, cells);
+  auto part1 = continuum::grain_state(grains, g, 0, 131);
+  const auto part2 = continuum::grain_state(grains, g, 131, cells - 131);
+  part1.insert(part1.end(), part2.begin(), part2.end());
+  EXPECT_EQ(part1, all);
+  std::vector<double> mass(12, 0.0);
+  double m = 0, mz = 0;
+  for (std::uint64_t c = 0; c < cells; ++c) {
+    const double dm = all[c * continuum::ndof] * 2 * 2 * 0.25;
+    mass[c % 12] += dm;
+    m += dm;
+    mz += dm * ((double(c / 12) + 0.5) * 0.25);
+  }
+  for (int c = 0; c < 12; ++c) EXPECT_NEAR(mass[c], count[c] + g.density_floor * 40, 1e-12) << "column " << c;
+  EXPECT_NEAR(mz / m, zmean, 0.25 * 0.25 / 12);
+}
+
+TEST(GrainState, VelocityAndTemperatureOfTheWindow) {
+  // Grains of column 0 at heights 2.0..2.9 with v = U + (+-a, 0, 0) in pairs: every cell whose window (+-1
+  // sigma) holds them all has u = U and T = a^2 / 3 (exact to rounding); a cell with no grain in its window
+  // takes the column's moments (the same here); an empty column takes all grains' moments; E is
+  // n (|u|^2 / 2 + 3 T / 2).
+  continuum::GrainGrid g = grid();
+  const double a = 0.6, U[3] = {0.3, -0.1, 0.25};
+  std::vector<continuum::Grain> grains;
+  for (int q = 0; q < 10; ++q) {
+    const double s = q % 2 ? a : -a;
+    grains.push_back({0.5, 0.5, 2.0 + 0.1 * q, U[0] + s, U[1], U[2]});
+  }
+  const auto all = continuum::grain_state(grains, g, 0, 12 * 40);
+  for (int k : {10, 11, 30, 39}) {  // z = 2.5..2.75 (window holds all ten), and far above (the column's)
+    for (int c : {0, 5}) {          // column 0, and the empty column 5 (all grains: the same ten)
+      const double* u = &all[std::size_t(12 * k + c) * continuum::ndof];
+      const double n = u[0];
+      for (int d = 0; d < 3; ++d) EXPECT_NEAR(u[1 + d] / n, U[d], 1e-14) << "k " << k << " column " << c;
+      const double kin = 0.5 * (U[0] * U[0] + U[1] * U[1] + U[2] * U[2]);
+      EXPECT_NEAR((u[4] / n - kin) / 1.5, a * a / 3.0, 1e-13) << "k " << k << " column " << c;
+    }
+  }
+  EXPECT_NEAR(all[std::size_t(12 * 30 + 5) * continuum::ndof], g.density_floor, 1e-20);
+  // A lone grain: fewer than two in every window and column, so all grains' moments (here: one, T at the floor).
+  const std::vector<continuum::Grain> one = {{1, 1, 3, 0.2, 0, 0}};
+  const auto lone = continuum::grain_state(one, g, 12 * 12, 1);
+  EXPECT_NEAR(lone[1] / lone[0], 0.2, 1e-14);
+  EXPECT_NEAR((lone[4] / lone[0] - 0.02) / 1.5, g.temperature_floor, 1e-15);
+}
+
+TEST(GrainState, GrainsOutsideTheGridAreRefused) {
+  const continuum::GrainGrid g = grid();  // height 10 sigma
+  for (double z : {0.49, 9.6}) {
+    const std::vector<continuum::Grain> bad = {{1, 1, z, 0, 0, 0}};
+    EXPECT_THROW(continuum::grain_state(bad, g, 0, 10), core::Error) << z;
+  }
+  const std::vector<continuum::Grain> ok = {{1, 1, 0.5, 0, 0, 0}, {1, 1, 9.5, 0, 0, 0}};
+  EXPECT_NO_THROW(continuum::grain_state(ok, g, 0, 10));
+}
