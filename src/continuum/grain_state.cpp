@@ -42,15 +42,33 @@ struct Moments {
 
 }  // namespace
 
+int smoothing_passes(double smoothing, double dz) {
+  return smoothing > 0 ? int(std::lround(2.0 * (smoothing / dz) * (smoothing / dz))) : 0;
+}
+
 std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& g, std::uint64_t first,
                                 std::uint64_t count) {
   const double lx = g.nx * g.dx, ly = g.ny * g.dy, height = g.nz * g.dz;
   const std::uint64_t columns = std::uint64_t(g.nx) * std::uint64_t(g.ny);
   const std::uint64_t cells = columns * std::uint64_t(g.nz);
   if (first + count > cells) throw core::Error("grain_state: the range lies outside the grid");
-  // Grains per column, sorted by height (the windows), and the column of each.
+  // Grains per column of their centres, sorted by height (the u, T windows), and the density field.
   std::vector<std::vector<Grain>> column(columns);
+  std::vector<double> mass(cells, 0.0);  // grains per cell, column-major: mass[c * nz + k]
   Moments all;
+  // The fractions of a sphere at coordinate c between the faces of cells 0..n-1 of edge d (periodic: the
+  // sphere's image across the box is counted where it falls), as (first cell, fractions).
+  auto spread = [](double c, double d, int n, bool periodic, std::vector<std::pair<int, double>>& out) {
+    out.clear();
+    const int lo = int(std::floor((c - 0.5) / d)), hi = int(std::floor((c + 0.5) / d));
+    for (int i = lo; i <= hi; ++i) {
+      const double f = sphere_slab_fraction(c, i * d, (i + 1) * d);
+      if (f <= 0) continue;
+      const int w = periodic ? ((i % n) + n) % n : std::clamp(i, 0, n - 1);
+      out.emplace_back(w, f);
+    }
+  };
+  std::vector<std::pair<int, double>> fx, fy, fz;
   for (const Grain& q : grains) {
     if (!(q.z >= 0.5 - 1e-9 && q.z <= height - 0.5 + 1e-9))
       throw core::Error("a grain at height " + std::to_string(q.z) +
@@ -60,6 +78,27 @@ std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& 
     const int i = std::min(g.nx - 1, int(x / g.dx)), j = std::min(g.ny - 1, int(y / g.dy));
     column[std::size_t(i) + std::size_t(g.nx) * std::size_t(j)].push_back(q);
     all.add(q);
+    spread(x, g.dx, g.nx, true, fx);
+    spread(y, g.dy, g.ny, true, fy);
+    spread(q.z, g.dz, g.nz, false, fz);
+    for (auto [jj, wy] : fy)
+      for (auto [ii, wx] : fx)
+        for (auto [kk, wz] : fz)
+          mass[(std::size_t(ii) + std::size_t(g.nx) * std::size_t(jj)) * std::size_t(g.nz) + std::size_t(kk)] +=
+              wx * wy * wz;
+  }
+  // The vertical filter, column by column (reflecting ends: the sum is kept).
+  const int passes = smoothing_passes(g.smoothing, g.dz);
+  std::vector<double> tmp(std::size_t(g.nz));
+  for (std::uint64_t c = 0; c < columns && g.nz > 1; ++c) {
+    double* m = &mass[c * std::uint64_t(g.nz)];
+    for (int p = 0; p < passes; ++p) {
+      for (int k = 0; k < g.nz; ++k) {
+        const double below = m[std::max(k - 1, 0)], above = m[std::min(k + 1, g.nz - 1)];
+        tmp[std::size_t(k)] = 0.25 * (below + 2.0 * m[k] + above);
+      }
+      std::copy(tmp.begin(), tmp.end(), m);
+    }
   }
   for (auto& c : column) std::sort(c.begin(), c.end(), [](const Grain& a, const Grain& b) { return a.z < b.z; });
   std::vector<Moments> whole(columns);
@@ -70,11 +109,8 @@ std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& 
   std::vector<double> out(count * ndof);
   for (std::uint64_t cell = first; cell < first + count; ++cell) {
     const std::uint64_t c = cell % columns, k = cell / columns;
-    const double lo = double(k) * g.dz, hi = lo + g.dz, mid = lo + 0.5 * g.dz;
+    const double mid = (double(k) + 0.5) * g.dz;
     const auto& list = column[c];
-    double mass = 0;  // grains whose sphere reaches the plane [lo, hi]
-    auto from = std::lower_bound(list.begin(), list.end(), lo - 0.5, [](const Grain& a, double z) { return a.z < z; });
-    for (auto it = from; it != list.end() && it->z < hi + 0.5; ++it) mass += sphere_slab_fraction(it->z, lo, hi);
     Moments m;
     auto w0 =
         std::lower_bound(list.begin(), list.end(), mid - g.window, [](const Grain& a, double z) { return a.z < z; });
@@ -82,7 +118,7 @@ std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& 
     if (m.w < 2) m = whole[c];
     if (m.w < 2) m = all;
     Primitive p;
-    p.n = g.density_floor + mass / volume;
+    p.n = g.density_floor + mass[c * std::uint64_t(g.nz) + k] / volume;
     if (m.w > 0) {
       p.ux = m.vx / m.w;
       p.uy = m.vy / m.w;

@@ -3,15 +3,19 @@
 // docs/continuum.md "From the MD's state").
 //
 // The grains are given in the plate frame (z measured from the plate, velocities relative to it). Each
-// grain's mass is spread over the z planes its sphere (diameter sigma) crosses, in proportion to the
-// sphere's volume in each plane (exact, so every column holds its grains' count), and laterally into the
-// column of its centre (nearest grid point, as the pattern analysis bins z_cm). The velocity u and the
-// temperature T of a cell come from a window of the column's grains: those with centres within
-// `window` of the cell's centre height (u their mean velocity, T = <|v - u|^2>/3); with fewer than two
-// grains there, those of the whole column; with fewer than two there, all grains. So n is exact while u
-// and T are smoothed over about a grain diameter (a cell of 2 x 2 x 0.25 sigma at n ~ 1 holds ~1 grain:
-// a per-cell velocity variance would be noise), and momentum and energy are those of the smoothed fields,
-// not the grains' sums (docs/continuum.md states the difference).
+// grain's mass is spread over the cells its sphere (diameter sigma) overlaps, with the weight
+// f(x) f(y) f(z), f the fraction of the sphere's volume between a cell's two faces along that axis (exact
+// along each axis, so the mass is exact; the product of the three stands for the sphere's volume in the
+// cell). Then each column's density is smoothed along z by a binomial filter (passes of (1, 2, 1)/4,
+// reflected at the walls: mass-conserving) of standard deviation `smoothing`: a packing's layers (the
+// planes through its grains' centres reach a solid fraction of 0.9) are structure below the continuum's
+// scale and would put cells past close packing. The velocity u and the temperature T of a cell come from
+// a window of the grains whose centres lie in the cell's column, within `window` of the cell's centre
+// height (u their mean velocity, T = <|v - u|^2>/3); with fewer than two grains there, those of the whole
+// column; with fewer than two there, all grains. So n is exact in total while u and T are smoothed over
+// about a grain diameter (a cell of 2 x 2 x 0.25 sigma at n ~ 1 holds ~1 grain: a per-cell velocity variance
+// would be noise), and momentum and energy are those of the smoothed fields, not the grains' sums
+// (docs/continuum.md "From the MD's state" states the difference).
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -27,13 +31,18 @@ struct GrainGrid {
   int nx = 1, ny = 1, nz = 1;
   double dx = 1, dy = 1, dz = 1;  // lx = nx dx, ly = ny dy (periodic), height = nz dz
   double window = 1.0;            // half-height of the u, T window [sigma]
+  double smoothing = 0.35;        // standard deviation of the vertical density filter [sigma]; 0: none
   double density_floor = 1e-9;    // added to every cell (the near vacuum)
   double temperature_floor = 1e-6;
 };
 
 // Conserved values (n, n u, E; ndof per cell) of cells [first, first + count) of the natural order (x
-// fastest, then y, then z). Grains must lie inside the box: 0.5 <= z <= height - 0.5 to 1e-9 sigma (else
+// fastest, then y, then z); every call computes the whole density field, so any split of the range gives
+// the same values. Grains must lie inside the box: 0.5 <= z <= height - 0.5 to 1e-9 sigma (else
 // core::Error); x and y are wrapped into the periodic box.
+
+// The number of (1, 2, 1)/4 passes whose standard deviation sqrt(passes / 2) dz is nearest `smoothing`.
+int smoothing_passes(double smoothing, double dz);
 std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& grid, std::uint64_t first,
                                 std::uint64_t count);
 

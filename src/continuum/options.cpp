@@ -113,6 +113,11 @@ const core::ParamTable& options_table() {
               "the plate phase of t = 0), deposited on the grid in the plate frame (docs/continuum.md \"From the "
               "MD's state\"); empty: none (not read on restart)")
         .restartable()
+        .real("initial_md_smoothing", 0.35, "sigma",
+              "standard deviation of the vertical filter on the density of -cont_initial_md (the packing's layers "
+              "are below the continuum's scale); 0: none",
+              Range::closed(0, 5))
+        .restartable()
         .real("initial_state_noise", 0, "1",
               "relative amplitude of a random column perturbation of the -cont_initial_state or -cont_initial_md state "
               "(each column's "
@@ -270,6 +275,7 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   r.initial_md = c.text("cont_initial_md");
   if (!r.initial_md.empty() && !r.initial_state.empty())
     throw core::Error("options -cont_initial_md and -cont_initial_state both give the initial state: give one");
+  r.initial_md_smoothing = c.real("cont_initial_md_smoothing");
   r.initial_state_noise = c.real("cont_initial_state_noise");
   if (r.initial_state_noise > 0 && r.initial_state.empty() && r.initial_md.empty())
     throw core::Error("option -cont_initial_state_noise = " + c.text("cont_initial_state_noise") +

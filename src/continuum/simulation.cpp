@@ -124,6 +124,7 @@ std::vector<double> Simulation::read_initial_md(std::uint64_t first, std::uint64
   grid.dz = st.model.spacing[2];
   grid.density_floor = st.model.density_floor;
   grid.temperature_floor = st.model.temperature_floor;
+  grid.smoothing = m_run.initial_md_smoothing;
   try {
     return grain_state(grains, grid, first, count);
   } catch (const core::Error& e) {

@@ -53,39 +53,71 @@ TEST(GrainState, SphereSlabFractionMatchesQuadrature) {
   }
 }
 
-TEST(GrainState, EveryColumnHoldsItsGrainsAndTheLayersCentreOfMass) {
-  // 300 random grains (x, y anywhere, also outside the box: wrapped) between 0.5 and 6 sigma: each column's
-  // sum of n dV is its count of grains plus the floor's mass (to rounding, 1e-12), on any split of the range
-  // (two calls covering it give the same values as one); the deposited centre of mass of the whole layer is
-  // the grains' mean height to O(dz^2) (cell centres; bound dz^2 / 12 = 5e-3).
-  const continuum::GrainGrid g = grid();
+TEST(GrainState, TheMassIsExactAndTheLayersCentreOfMassKept) {
+  // 300 random grains (x, y anywhere, also outside the box: wrapped) between 0.5 and 6 sigma. Without the
+  // vertical filter: each column's sum of n dV is its grains' lateral fractions, sum over grains of
+  // f(x) f(y) (the floor's mass added; to rounding, 1e-12), the total 300; any split of the range gives the
+  // same values as one call; the deposited centre of mass is the grains' mean height to O(dz^2) (cell
+  // centres; bound dz^2 / 12 = 5e-3). With the default filter (0.35 sigma: 4 passes at dz = 0.25) the column
+  // masses are the same to rounding and the centre of mass rises by what the reflection at the plate moves up
+  // (grains within ~1 sigma of it): measured +0.0016 sigma here, bound 0.02.
+  continuum::GrainGrid g = grid();
+  g.smoothing = 0;
   const core::Philox rng(5, core::Stream::pattern_test);
   std::vector<continuum::Grain> grains(300);
-  std::vector<double> count(12, 0.0);
+  std::vector<double> expect(12, 0.0);
   double zmean = 0;
   for (std::size_t q = 0; q < grains.size(); ++q) {
     const auto r = rng.uniforms(q, 0);
     grains[q] = {24 * r[0] - 8, 18 * r[1] - 6, 0.5 + 5.5 * r[2], r[3] - 0.5, 0.1, -0.2};
     const double x = grains[q].x - 8 * std::floor(grains[q].x / 8), y = grains[q].y - 6 * std::floor(grains[q].y / 6);
-    count[std::size_t(int(x / 2) + 4 * int(y / 2))] += 1;
+    for (int j = -1; j <= 3; ++j)
+      for (int i = -1; i <= 4; ++i)
+        expect[std::size_t((i + 4) % 4 + 4 * ((j + 3) % 3))] +=
+            continuum::sphere_slab_fraction(x, 2 * i, 2 * i + 2) * continuum::sphere_slab_fraction(y, 2 * j, 2 * j + 2);
     zmean += grains[q].z / 300.0;
   }
   const std::uint64_t cells = 12 * 40;
+  auto moments = [&](const std::vector<double>& u, std::vector<double>& col) {
+    col.assign(12, 0.0);
+    double m = 0, mz = 0;
+    for (std::uint64_t c = 0; c < cells; ++c) {
+      const double dm = (u[c * continuum::ndof] - g.density_floor) * 2 * 2 * 0.25;
+      col[c % 12] += dm;
+      m += dm;
+      mz += dm * ((double(c / 12) + 0.5) * 0.25);
+    }
+    return std::pair{m, mz / m};
+  };
   const auto all = continuum::grain_state(grains, g, 0, cells);
   auto part1 = continuum::grain_state(grains, g, 0, 131);
   const auto part2 = continuum::grain_state(grains, g, 131, cells - 131);
   part1.insert(part1.end(), part2.begin(), part2.end());
   EXPECT_EQ(part1, all);
-  std::vector<double> mass(12, 0.0);
-  double m = 0, mz = 0;
-  for (std::uint64_t c = 0; c < cells; ++c) {
-    const double dm = all[c * continuum::ndof] * 2 * 2 * 0.25;
-    mass[c % 12] += dm;
-    m += dm;
-    mz += dm * ((double(c / 12) + 0.5) * 0.25);
-  }
-  for (int c = 0; c < 12; ++c) EXPECT_NEAR(mass[c], count[c] + g.density_floor * 40, 1e-12) << "column " << c;
-  EXPECT_NEAR(mz / m, zmean, 0.25 * 0.25 / 12);
+  std::vector<double> col;
+  const auto [m, zc] = moments(all, col);
+  EXPECT_NEAR(m, 300.0, 1e-11);
+  for (int c = 0; c < 12; ++c) EXPECT_NEAR(col[c], expect[c], 1e-12) << "column " << c;
+  EXPECT_NEAR(zc, zmean, 0.25 * 0.25 / 12);
+
+  g.smoothing = 0.35;
+  EXPECT_EQ(continuum::smoothing_passes(g.smoothing, g.dz), 4);
+  std::vector<double> col_s;
+  const auto [ms, zs] = moments(continuum::grain_state(grains, g, 0, cells), col_s);
+  EXPECT_NEAR(ms, 300.0, 1e-11);
+  for (int c = 0; c < 12; ++c) EXPECT_NEAR(col_s[c], col[c], 1e-12) << "column " << c;
+  EXPECT_GT(zs, zc);
+  EXPECT_LT(zs - zc, 0.02);
+  // Away from the walls the filter keeps the first moment of the deposit (itself 5.1 to O(dz^2): 5.09925):
+  // one grain at mid height, filtered and not, to rounding.
+  const std::vector<continuum::Grain> one = {{1, 1, 5.1, 0, 0, 0}};
+  std::vector<double> c1;
+  const auto [m1, z1] = moments(continuum::grain_state(one, g, 0, cells), c1);
+  g.smoothing = 0;
+  const auto [m0, z0] = moments(continuum::grain_state(one, g, 0, cells), c1);
+  EXPECT_NEAR(m1, 1.0, 1e-13);
+  EXPECT_NEAR(z1, z0, 1e-12);
+  EXPECT_NEAR(z0, 5.1, 0.25 * 0.25 / 12);
 }
 
 TEST(GrainState, VelocityAndTemperatureOfTheWindow) {

@@ -382,9 +382,10 @@ TEST(Run, InitialMdStartsFromTheGrainsOfAnMdCheckpoint) {
   // per sigma^2: 192 grains, where this scene's slab would hold 6 per sigma^2, 288) writes its initial state
   // (the checkpoint of cycle 0). It holds the MD's grains: mass 192 plus the floor's (to rounding), and its
   // centre of mass above the plate is the MD's own `layer_height` of that instant (computed by the engine from
-  // the grains, not by the deposit): measured 2.2e-4 sigma apart at dz = 0.25 (the deposit puts mass at cell
-  // centres: an error of order dz^2; the floor's share is 4e-8), bound 2e-3 (dz^2 / 32). A wrong frame (the
-  // plate at z = A = 1.7 sigma) or a grain not advanced to the checkpoint's time would be off by far more.
+  // the grains, not by the deposit): without the vertical filter measured 2.2e-4 sigma apart at dz = 0.25 (the
+  // deposit puts mass at cell centres: an error of order dz^2; the floor's share is 4e-8), bound 2e-3
+  // (dz^2 / 32). A wrong frame (the plate at z = A = 1.7 sigma) or a grain not advanced to the checkpoint's
+  // time would be off by far more.
   // Refused, naming the option, with nothing written: with -cont_initial_state as well, a checkpoint of another
   // box, a continuum checkpoint.
   const std::string dir = testsupport::scratch_dir("continuum_initial_md");
@@ -412,6 +413,7 @@ TEST(Run, InitialMdStartsFromTheGrainsOfAnMdCheckpoint) {
   a.push_back({"-average_cycles", "0"});
   a.push_back({"-cont_dz", "0.25"});
   a.push_back({"-cont_initial_md", from});
+  a.push_back({"-cont_initial_md_smoothing", "0"});
   run(PETSC_COMM_WORLD, a);
   const auto u = read_state(PETSC_COMM_WORLD, dir + "/a/checkpoints/continuum-000000000.h5");
   ASSERT_EQ(u.size(), 80u * 3 * 4 * 5);
