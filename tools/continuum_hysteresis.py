@@ -4,7 +4,7 @@
 Each argument is a shaker-continuum run directory (results.h5): the growth run and the runs started from its
 end state (-cont_initial_state). Per run: the setting (the restitution law, the dense-transport cap
 -cont_nu_transport when set), f*, the box, Δx, Δz, Gamma, where it started (the directory of the checkpoint it was
-continued from, a seeded mode, or the slab), <psi^2> at the first, tenth and last sample, the rate of
+continued from, "md:" and the MD run's directory for -cont_initial_md, a seeded mode, or the slab), <psi^2> at the first, tenth and last sample, the rate of
 <psi^2> per cycle over the last ten samples (log ratio / 10: ~0 for a saturated pattern, < 0 while it decays),
 the largest solid fraction at the last sample, the x wavelength there, and the verdict: "pattern" when the
 last <psi^2> is above --pattern (default 1e-3 sigma^2, the saturated patterns of this model being 0.01–1)
@@ -42,8 +42,11 @@ def summarise(path, pattern=1e-3, decay=-0.05):
     if cap < 1.0:
         setting += f" nu_t={cap:g}"
     state = str(cfg.get("cont_initial_state", ""))
+    md = str(cfg.get("cont_initial_md", ""))
     if state:
         start = os.path.basename(os.path.dirname(os.path.dirname(os.path.abspath(state))))
+    elif md:  # the grains of an MD checkpoint: "md:" and the MD run's directory
+        start = "md:" + os.path.basename(os.path.dirname(os.path.dirname(os.path.abspath(md))))
     elif int(cfg.get("cont_initial_mode", 0)) > 0:
         start = f"mode {int(cfg['cont_initial_mode'])}"
     else:

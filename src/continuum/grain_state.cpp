@@ -20,28 +20,6 @@ double sphere_slab_fraction(double zc, double a, double b) {
   return below(b) - below(a);
 }
 
-namespace {
-
-struct Moments {
-  double w = 0, vx = 0, vy = 0, vz = 0, v2 = 0;
-  void add(const Grain& g) {
-    w += 1;
-    vx += g.vx;
-    vy += g.vy;
-    vz += g.vz;
-    v2 += g.vx * g.vx + g.vy * g.vy + g.vz * g.vz;
-  }
-  void add(const Moments& m) {
-    w += m.w;
-    vx += m.vx;
-    vy += m.vy;
-    vz += m.vz;
-    v2 += m.v2;
-  }
-};
-
-}  // namespace
-
 int smoothing_passes(double smoothing, double dz) {
   return smoothing > 0 ? int(std::lround(2.0 * (smoothing / dz) * (smoothing / dz))) : 0;
 }
@@ -52,12 +30,10 @@ std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& 
   const std::uint64_t columns = std::uint64_t(g.nx) * std::uint64_t(g.ny);
   const std::uint64_t cells = columns * std::uint64_t(g.nz);
   if (first + count > cells) throw core::Error("grain_state: the range lies outside the grid");
-  // Grains per column of their centres, sorted by height (the u, T windows), and the density field.
-  std::vector<std::vector<Grain>> column(columns);
-  std::vector<double> mass(cells, 0.0);  // grains per cell, column-major: mass[c * nz + k]
-  Moments all;
+  // The grains' mass, momentum and kinetic energy per cell, column-major: sums[(c * nz + k) * ndof + d].
+  std::vector<double> sums(cells * ndof, 0.0);
   // The fractions of a sphere at coordinate c between the faces of cells 0..n-1 of edge d (periodic: the
-  // sphere's image across the box is counted where it falls), as (first cell, fractions).
+  // part across the box's edge is counted where it falls), as (cell, fraction).
   auto spread = [](double c, double d, int n, bool periodic, std::vector<std::pair<int, double>>& out) {
     out.clear();
     const int lo = int(std::floor((c - 0.5) / d)), hi = int(std::floor((c + 0.5) / d));
@@ -75,60 +51,47 @@ std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& 
                         " sigma above the plate lies outside the grid's 0.5 to " + std::to_string(height - 0.5) +
                         " sigma");
     const double x = q.x - lx * std::floor(q.x / lx), y = q.y - ly * std::floor(q.y / ly);
-    const int i = std::min(g.nx - 1, int(x / g.dx)), j = std::min(g.ny - 1, int(y / g.dy));
-    column[std::size_t(i) + std::size_t(g.nx) * std::size_t(j)].push_back(q);
-    all.add(q);
+    const double v[ndof] = {1.0, q.vx, q.vy, q.vz, 0.5 * (q.vx * q.vx + q.vy * q.vy + q.vz * q.vz)};
     spread(x, g.dx, g.nx, true, fx);
     spread(y, g.dy, g.ny, true, fy);
     spread(q.z, g.dz, g.nz, false, fz);
     for (auto [jj, wy] : fy)
       for (auto [ii, wx] : fx)
-        for (auto [kk, wz] : fz)
-          mass[(std::size_t(ii) + std::size_t(g.nx) * std::size_t(jj)) * std::size_t(g.nz) + std::size_t(kk)] +=
-              wx * wy * wz;
+        for (auto [kk, wz] : fz) {
+          double* s =
+              &sums[((std::size_t(ii) + std::size_t(g.nx) * std::size_t(jj)) * std::size_t(g.nz) + std::size_t(kk)) *
+                    ndof];
+          const double w = wx * wy * wz;
+          for (int d = 0; d < ndof; ++d) s[d] += w * v[d];
+        }
   }
-  // The vertical filter, column by column (reflecting ends: the sum is kept).
+  // The vertical filter, column by column, on all five sums alike (reflecting ends: every total is kept).
   const int passes = smoothing_passes(g.smoothing, g.dz);
-  std::vector<double> tmp(std::size_t(g.nz));
+  std::vector<double> tmp(std::size_t(g.nz) * ndof);
   for (std::uint64_t c = 0; c < columns && g.nz > 1; ++c) {
-    double* m = &mass[c * std::uint64_t(g.nz)];
+    double* m = &sums[c * std::uint64_t(g.nz) * ndof];
     for (int p = 0; p < passes; ++p) {
-      for (int k = 0; k < g.nz; ++k) {
-        const double below = m[std::max(k - 1, 0)], above = m[std::min(k + 1, g.nz - 1)];
-        tmp[std::size_t(k)] = 0.25 * (below + 2.0 * m[k] + above);
-      }
+      for (int k = 0; k < g.nz; ++k)
+        for (int d = 0; d < ndof; ++d) {
+          const double below = m[std::max(k - 1, 0) * ndof + d], above = m[std::min(k + 1, g.nz - 1) * ndof + d];
+          tmp[std::size_t(k) * ndof + d] = 0.25 * (below + 2.0 * m[k * ndof + d] + above);
+        }
       std::copy(tmp.begin(), tmp.end(), m);
     }
   }
-  for (auto& c : column) std::sort(c.begin(), c.end(), [](const Grain& a, const Grain& b) { return a.z < b.z; });
-  std::vector<Moments> whole(columns);
-  for (std::uint64_t c = 0; c < columns; ++c)
-    for (const Grain& q : column[c]) whole[c].add(q);
-
+  // Per cell: the grains' sums over the cell volume, plus the floor's atmosphere at rest at T_floor; a cell
+  // whose temperature is below T_floor (one grain's velocity: none) is raised to it.
   const double volume = g.dx * g.dy * g.dz;
   std::vector<double> out(count * ndof);
   for (std::uint64_t cell = first; cell < first + count; ++cell) {
     const std::uint64_t c = cell % columns, k = cell / columns;
-    const double mid = (double(k) + 0.5) * g.dz;
-    const auto& list = column[c];
-    Moments m;
-    auto w0 =
-        std::lower_bound(list.begin(), list.end(), mid - g.window, [](const Grain& a, double z) { return a.z < z; });
-    for (auto it = w0; it != list.end() && it->z <= mid + g.window; ++it) m.add(*it);
-    if (m.w < 2) m = whole[c];
-    if (m.w < 2) m = all;
-    Primitive p;
-    p.n = g.density_floor + mass[c * std::uint64_t(g.nz) + k] / volume;
-    if (m.w > 0) {
-      p.ux = m.vx / m.w;
-      p.uy = m.vy / m.w;
-      p.uz = m.vz / m.w;
-      const double u2 = p.ux * p.ux + p.uy * p.uy + p.uz * p.uz;
-      p.T = std::max(g.temperature_floor, (m.v2 / m.w - u2) / 3.0);
-    } else {
-      p.T = g.temperature_floor;
-    }
-    to_conserved(p, &out[(cell - first) * ndof]);
+    const double* s = &sums[(c * std::uint64_t(g.nz) + k) * ndof];
+    double* U = &out[(cell - first) * ndof];
+    U[0] = g.density_floor + s[0] / volume;
+    for (int d = 1; d < 4; ++d) U[d] = s[d] / volume;
+    const double kin = 0.5 * (U[1] * U[1] + U[2] * U[2] + U[3] * U[3]) / U[0];
+    U[4] =
+        std::max(s[4] / volume + 1.5 * g.density_floor * g.temperature_floor, kin + 1.5 * U[0] * g.temperature_floor);
   }
   return out;
 }

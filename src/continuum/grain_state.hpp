@@ -3,19 +3,16 @@
 // docs/continuum.md "From the MD's state").
 //
 // The grains are given in the plate frame (z measured from the plate, velocities relative to it). Each
-// grain's mass is spread over the cells its sphere (diameter sigma) overlaps, with the weight
-// f(x) f(y) f(z), f the fraction of the sphere's volume between a cell's two faces along that axis (exact
-// along each axis, so the mass is exact; the product of the three stands for the sphere's volume in the
-// cell). Then each column's density is smoothed along z by a binomial filter (passes of (1, 2, 1)/4,
-// reflected at the walls: mass-conserving) of standard deviation `smoothing`: a packing's layers (the
-// planes through its grains' centres reach a solid fraction of 0.9) are structure below the continuum's
-// scale and would put cells past close packing. The velocity u and the temperature T of a cell come from
-// a window of the grains whose centres lie in the cell's column, within `window` of the cell's centre
-// height (u their mean velocity, T = <|v - u|^2>/3); with fewer than two grains there, those of the whole
-// column; with fewer than two there, all grains. So n is exact in total while u and T are smoothed over
-// about a grain diameter (a cell of 2 x 2 x 0.25 sigma at n ~ 1 holds ~1 grain: a per-cell velocity variance
-// would be noise), and momentum and energy are those of the smoothed fields, not the grains' sums
-// (docs/continuum.md "From the MD's state" states the difference).
+// grain's mass, momentum and kinetic energy are spread over the cells its sphere (diameter sigma)
+// overlaps, with the weight f(x) f(y) f(z), f the fraction of the sphere's volume between a cell's two
+// faces along that axis (exact along each axis, so the totals are exact; the product of the three stands
+// for the sphere's volume in the cell). Then each column's sums are smoothed along z by a binomial filter
+// (passes of (1, 2, 1)/4, reflected at the walls: every total is kept) of standard deviation `smoothing`:
+// a packing's layers (the planes through its grains' centres reach a solid fraction of 0.9) are structure
+// below the continuum's scale and would put cells past close packing. A cell's u is its momentum over its
+// mass and its T the velocity variance of the grains weighted alike, >= 0 (a convex combination), raised
+// to the temperature floor where below it (a cell reached by one grain only). Mass, momentum and the
+// energy are the grains' (plate frame) to rounding, plus the floor's atmosphere at rest.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -30,7 +27,6 @@ struct Grain {
 struct GrainGrid {
   int nx = 1, ny = 1, nz = 1;
   double dx = 1, dy = 1, dz = 1;  // lx = nx dx, ly = ny dy (periodic), height = nz dz
-  double window = 1.0;            // half-height of the u, T window [sigma]
   double smoothing = 0.35;        // standard deviation of the vertical density filter [sigma]; 0: none
   double density_floor = 1e-9;    // added to every cell (the near vacuum)
   double temperature_floor = 1e-6;

@@ -3,7 +3,7 @@
 <psi^2>) is a pattern with rate 0, a decaying one (exp(-0.3 c)) decays at -0.3 per cycle (to 1e-12), one decayed
 below 1e-20 is flat, a slowly decaying one (-0.01 per cycle) above the pattern threshold still counts as a
 pattern, a constant residue below it is "small", one that decayed by decades to a repeating round-off level
-"decayed"; the start is the checkpoint's run directory, a seeded mode or the slab; the setting names the law
+"decayed"; the start is the checkpoint's run directory, "md:" and the MD run's for -cont_initial_md, a seeded mode or the slab; the setting names the law
 and the transport cap; the CSV holds every row."""
 import csv
 import os
@@ -41,11 +41,13 @@ with tempfile.TemporaryDirectory() as root:
     write_run(os.path.join(root, "gone"), 1.7, 0.5 * np.exp(-1.5 * c), from_grow)
     write_run(os.path.join(root, "slow"), 1.9, 0.5 * np.exp(-0.01 * c), from_grow)
     write_run(os.path.join(root, "cap"), 2.0, np.full(40, 1e-8), {"cont_nu_transport": 0.6})
+    write_run(os.path.join(root, "frommd"), 2.2, 0.1 * np.exp(-1.0 * c),
+              {"cont_initial_md": os.path.join(root, "md42", "checkpoints", "md-000000200.h5")})
     write_run(os.path.join(root, "rep"), 1.8, np.r_[0.4 * np.exp(-1.2 * c[:30]), np.full(10, 1e-17)], from_grow)
     want = {"grow-2.3": ("pattern", "mode 1", "law"), "sat": ("pattern", "grow-2.3", "law"),
             "dec": ("decays", "grow-2.3", "law"), "gone": ("flat", "grow-2.3", "law"),
             "slow": ("pattern", "grow-2.3", "law"), "cap": ("small", "slab", "constant e nu_t=0.6"),
-            "rep": ("decayed", "grow-2.3", "law")}
+            "rep": ("decayed", "grow-2.3", "law"), "frommd": ("decayed", "md:md42", "constant e")}
     for name, (verdict, start, setting) in want.items():
         r = tool.summarise(os.path.join(root, name))
         good = (r["verdict"], r["start"], r["setting"]) == (verdict, start, setting)

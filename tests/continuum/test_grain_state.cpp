@@ -1,6 +1,6 @@
 // The continuum state made from grains (continuum/grain_state.hpp, -cont_initial_md): the sphere-slab
-// weights against quadrature, every column's mass exact, the velocity and temperature of the window, the
-// fallbacks, and grains outside the grid refused.
+// weights against quadrature, every column's mass exact, momentum and energy the grains', the temperature
+// their velocity variance, and grains outside the grid refused.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -120,34 +120,53 @@ TEST(GrainState, TheMassIsExactAndTheLayersCentreOfMassKept) {
   EXPECT_NEAR(z0, 5.1, 0.25 * 0.25 / 12);
 }
 
-TEST(GrainState, VelocityAndTemperatureOfTheWindow) {
-  // Grains of column 0 at heights 2.0..2.9 with v = U + (+-a, 0, 0) in pairs: every cell whose window (+-1
-  // sigma) holds them all has u = U and T = a^2 / 3 (exact to rounding); a cell with no grain in its window
-  // takes the column's moments (the same here); an empty column takes all grains' moments; E is
-  // n (|u|^2 / 2 + 3 T / 2).
+TEST(GrainState, MomentumAndEnergyAreTheGrainsAndTheTemperatureTheirVariance) {
+  // Ten grains at one place (overlap does not matter here) with v = U + (+-a, 0, 0): every cell they reach
+  // has u = U and T = a^2 / 3 (all ten weighted alike; to rounding); the totals of n u dV and E dV are the
+  // grains' momentum and kinetic energy (the floor's atmosphere at rest at T_floor added), with and without
+  // the vertical filter; a cell no grain reaches is the floor at rest at T_floor; a lone grain gives its
+  // cells its velocity and the temperature floor.
   continuum::GrainGrid g = grid();
   const double a = 0.6, U[3] = {0.3, -0.1, 0.25};
   std::vector<continuum::Grain> grains;
+  double p[3] = {0, 0, 0}, e = 0;
   for (int q = 0; q < 10; ++q) {
     const double s = q % 2 ? a : -a;
-    grains.push_back({0.5, 0.5, 2.0 + 0.1 * q, U[0] + s, U[1], U[2]});
+    grains.push_back({1.7, 0.9, 2.4, U[0] + s, U[1], U[2]});
+    p[0] += U[0] + s;
+    p[1] += U[1];
+    p[2] += U[2];
+    e += 0.5 * ((U[0] + s) * (U[0] + s) + U[1] * U[1] + U[2] * U[2]);
   }
-  const auto all = continuum::grain_state(grains, g, 0, 12 * 40);
-  for (int k : {10, 11, 30, 39}) {  // z = 2.5..2.75 (window holds all ten), and far above (the column's)
-    for (int c : {0, 5}) {          // column 0, and the empty column 5 (all grains: the same ten)
-      const double* u = &all[std::size_t(12 * k + c) * continuum::ndof];
-      const double n = u[0];
-      for (int d = 0; d < 3; ++d) EXPECT_NEAR(u[1 + d] / n, U[d], 1e-14) << "k " << k << " column " << c;
+  const double V = 2 * 2 * 0.25, cells = 12 * 40;
+  for (double smoothing : {0.0, 0.35}) {
+    g.smoothing = smoothing;
+    const auto all = continuum::grain_state(grains, g, 0, 12 * 40);
+    double P[3] = {0, 0, 0}, E = 0;
+    int reached = 0;
+    for (int c = 0; c < int(cells); ++c) {
+      const double* u = &all[std::size_t(c) * continuum::ndof];
+      for (int d = 0; d < 3; ++d) P[d] += u[1 + d] * V;
+      E += u[4] * V;
+      if (u[0] < 1e-6) {  // not reached: the floor at rest
+        EXPECT_EQ(u[1], 0.0);
+        EXPECT_NEAR(u[4] / u[0], 1.5 * g.temperature_floor, 1e-15);
+        continue;
+      }
+      ++reached;
+      const double n = u[0] - g.density_floor;  // the grains' share (the floor's is at rest)
+      for (int d = 0; d < 3; ++d) EXPECT_NEAR(u[1 + d] / n, U[d], 1e-12) << "cell " << c;
       const double kin = 0.5 * (U[0] * U[0] + U[1] * U[1] + U[2] * U[2]);
-      EXPECT_NEAR((u[4] / n - kin) / 1.5, a * a / 3.0, 1e-13) << "k " << k << " column " << c;
+      EXPECT_NEAR((u[4] / n - kin) / 1.5, a * a / 3.0, 1e-9) << "cell " << c;
     }
+    EXPECT_GE(reached, 4) << smoothing;
+    for (int d = 0; d < 3; ++d) EXPECT_NEAR(P[d], p[d], 1e-12) << smoothing;
+    EXPECT_NEAR(E, e + 1.5 * g.density_floor * g.temperature_floor * cells * V, 1e-12) << smoothing;
   }
-  EXPECT_NEAR(all[std::size_t(12 * 30 + 5) * continuum::ndof], g.density_floor, 1e-20);
-  // A lone grain: fewer than two in every window and column, so all grains' moments (here: one, T at the floor).
   const std::vector<continuum::Grain> one = {{1, 1, 3, 0.2, 0, 0}};
-  const auto lone = continuum::grain_state(one, g, 12 * 12, 1);
-  EXPECT_NEAR(lone[1] / lone[0], 0.2, 1e-14);
-  EXPECT_NEAR((lone[4] / lone[0] - 0.02) / 1.5, g.temperature_floor, 1e-15);
+  const auto lone = continuum::grain_state(one, g, 12 * 12, 1);  // column 0, z in [3, 3.25]: reached
+  EXPECT_NEAR(lone[1] / lone[0], 0.2, 1e-8);
+  EXPECT_NEAR((lone[4] / lone[0] - 0.5 * (lone[1] / lone[0]) * (lone[1] / lone[0])) / 1.5, g.temperature_floor, 1e-12);
 }
 
 TEST(GrainState, GrainsOutsideTheGridAreRefused) {
