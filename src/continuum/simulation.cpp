@@ -119,8 +119,9 @@ std::vector<double> Simulation::read_initial_md(std::uint64_t first, std::uint64
   grid.nx = st.cells[0];
   grid.ny = st.cells[1];
   grid.nz = st.cells[2];
-  grid.dx = st.model.spacing[0];
-  grid.dy = st.model.spacing[1];
+  // The box over the columns (a laterally uniform run's one column stands for the whole plate area).
+  grid.dx = m_scene.lx / st.cells[0];
+  grid.dy = m_scene.ly / st.cells[1];
   grid.dz = st.model.spacing[2];
   grid.density_floor = st.model.density_floor;
   grid.temperature_floor = st.model.temperature_floor;

@@ -428,6 +428,20 @@ TEST(Run, InitialMdStartsFromTheGrainsOfAnMdCheckpoint) {
   f.close();
   ASSERT_EQ(h.size(), 3u);
   EXPECT_NEAR(mz / mass, h[1], 2e-3);
+  // A laterally uniform run takes the grains of the whole plate into its one column: 4 per sigma^2.
+  Opts col = base(dir + "/column");
+  for (const auto& kv : Opts{{"-transient_cycles", "0"},
+                             {"-average_cycles", "0"},
+                             {"-cont_lateral", "uniform"},
+                             {"-cont_dz", "0.25"},
+                             {"-cont_initial_md", from}})
+    col.push_back(kv);
+  run(PETSC_COMM_WORLD, col);
+  const auto uc = read_state(PETSC_COMM_WORLD, dir + "/column/checkpoints/continuum-000000000.h5");
+  ASSERT_EQ(uc.size(), 80u * 5);
+  double areal = 0;
+  for (std::size_t c = 0; c < 80; ++c) areal += uc[5 * c] * 0.25;
+  EXPECT_NEAR(areal, 4 + 1e-9 * 20, 1e-12);
 
   auto refused = [&](const std::string& sub, Opts extra) {
     Opts b = base(dir + "/" + sub);
