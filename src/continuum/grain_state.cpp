@@ -30,8 +30,21 @@ std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& 
   const std::uint64_t columns = std::uint64_t(g.nx) * std::uint64_t(g.ny);
   const std::uint64_t cells = columns * std::uint64_t(g.nz);
   if (first + count > cells) throw core::Error("grain_state: the range lies outside the grid");
+  double zmax = 0;
+  for (const Grain& q : grains) {
+    if (!(q.z >= 0.5 - 1e-9 && q.z <= height - 0.5 + 1e-9))
+      throw core::Error("a grain at height " + std::to_string(q.z) +
+                        " sigma above the plate lies outside the grid's 0.5 to " + std::to_string(height - 0.5) +
+                        " sigma");
+    zmax = std::max(zmax, q.z);
+  }
+  // Only the planes the grains and the filter can reach are stored: up to the highest sphere's top plus one
+  // plane per pass plus one (which stays empty, so its reflection adds nothing: the same values as the whole
+  // column's), so a rank holds ~ndof doubles per cell of the layer, not of the grid.
+  const int passes = smoothing_passes(g.smoothing, g.dz);
+  const int nz = std::min(g.nz, int(std::floor((zmax + 0.5) / g.dz)) + passes + 2);
   // The grains' mass, momentum and kinetic energy per cell, column-major: sums[(c * nz + k) * ndof + d].
-  std::vector<double> sums(cells * ndof, 0.0);
+  std::vector<double> sums(columns * std::uint64_t(nz) * ndof, 0.0);
   // The fractions of a sphere at coordinate c between the faces of cells 0..n-1 of edge d (periodic: the
   // part across the box's edge is counted where it falls), as (cell, fraction).
   auto spread = [](double c, double d, int n, bool periodic, std::vector<std::pair<int, double>>& out) {
@@ -46,34 +59,29 @@ std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& 
   };
   std::vector<std::pair<int, double>> fx, fy, fz;
   for (const Grain& q : grains) {
-    if (!(q.z >= 0.5 - 1e-9 && q.z <= height - 0.5 + 1e-9))
-      throw core::Error("a grain at height " + std::to_string(q.z) +
-                        " sigma above the plate lies outside the grid's 0.5 to " + std::to_string(height - 0.5) +
-                        " sigma");
     const double x = q.x - lx * std::floor(q.x / lx), y = q.y - ly * std::floor(q.y / ly);
     const double v[ndof] = {1.0, q.vx, q.vy, q.vz, 0.5 * (q.vx * q.vx + q.vy * q.vy + q.vz * q.vz)};
     spread(x, g.dx, g.nx, true, fx);
     spread(y, g.dy, g.ny, true, fy);
-    spread(q.z, g.dz, g.nz, false, fz);
+    spread(q.z, g.dz, nz, false, fz);
     for (auto [jj, wy] : fy)
       for (auto [ii, wx] : fx)
         for (auto [kk, wz] : fz) {
           double* s =
-              &sums[((std::size_t(ii) + std::size_t(g.nx) * std::size_t(jj)) * std::size_t(g.nz) + std::size_t(kk)) *
+              &sums[((std::size_t(ii) + std::size_t(g.nx) * std::size_t(jj)) * std::size_t(nz) + std::size_t(kk)) *
                     ndof];
           const double w = wx * wy * wz;
           for (int d = 0; d < ndof; ++d) s[d] += w * v[d];
         }
   }
   // The vertical filter, column by column, on all five sums alike (reflecting ends: every total is kept).
-  const int passes = smoothing_passes(g.smoothing, g.dz);
-  std::vector<double> tmp(std::size_t(g.nz) * ndof);
-  for (std::uint64_t c = 0; c < columns && g.nz > 1; ++c) {
-    double* m = &sums[c * std::uint64_t(g.nz) * ndof];
+  std::vector<double> tmp(std::size_t(nz) * ndof);
+  for (std::uint64_t c = 0; c < columns && nz > 1; ++c) {
+    double* m = &sums[c * std::uint64_t(nz) * ndof];
     for (int p = 0; p < passes; ++p) {
-      for (int k = 0; k < g.nz; ++k)
+      for (int k = 0; k < nz; ++k)
         for (int d = 0; d < ndof; ++d) {
-          const double below = m[std::max(k - 1, 0) * ndof + d], above = m[std::min(k + 1, g.nz - 1) * ndof + d];
+          const double below = m[std::max(k - 1, 0) * ndof + d], above = m[std::min(k + 1, nz - 1) * ndof + d];
           tmp[std::size_t(k) * ndof + d] = 0.25 * (below + 2.0 * m[k * ndof + d] + above);
         }
       std::copy(tmp.begin(), tmp.end(), m);
@@ -85,7 +93,8 @@ std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& 
   std::vector<double> out(count * ndof);
   for (std::uint64_t cell = first; cell < first + count; ++cell) {
     const std::uint64_t c = cell % columns, k = cell / columns;
-    const double* s = &sums[(c * std::uint64_t(g.nz) + k) * ndof];
+    static constexpr double empty[ndof] = {0, 0, 0, 0, 0};  // above the stored planes
+    const double* s = k < std::uint64_t(nz) ? &sums[(c * std::uint64_t(nz) + k) * ndof] : empty;
     double* U = &out[(cell - first) * ndof];
     U[0] = g.density_floor + s[0] / volume;
     for (int d = 1; d < 4; ++d) U[d] = s[d] / volume;
