@@ -144,7 +144,7 @@ RunSummary Simulation::run() {
   Vec nat = solver.create_natural();
   PetscInt lo = 0, hi = 0;
   core::check_petsc(VecGetOwnershipRange(nat, &lo, &hi), "VecGetOwnershipRange");
-  // -cont_initial_state is read (and checked) before anything is written.
+  // -cont_initial_state or -cont_initial_md is read (and checked) before anything is written.
   const bool from_state = m_rc.restart.empty() && (!m_run.initial_state.empty() || !m_run.initial_md.empty());
   std::vector<double> initial_state;  // this rank's range (empty where it owns no cell: branch on from_state)
   if (from_state && !m_run.initial_state.empty())
