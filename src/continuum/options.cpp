@@ -114,15 +114,14 @@ const core::ParamTable& options_table() {
               "MD's state\"); empty: none (not read on restart)")
         .restartable()
         .real("initial_md_smoothing", 0.35, "sigma",
-              "standard deviation of the vertical filter on the density of -cont_initial_md (the packing's layers "
-              "are below the continuum's scale); 0: none",
+              "standard deviation of the vertical filter on the -cont_initial_md state (mass, momentum and energy "
+              "alike: the packing's layers are below the continuum's scale); 0: none (not used on restart)",
               Range::closed(0, 5))
         .restartable()
         .real("initial_state_noise", 0, "1",
-              "relative amplitude of a random column perturbation of the -cont_initial_state or -cont_initial_md state "
-              "(each column's "
-              "n, n u, E scaled by one factor: u and T kept, the total mass kept; from -seed), to break the "
-              "state's symmetry in a continuation; 0: the state as stored (not used on restart)",
+              "relative amplitude of a random column perturbation of the -cont_initial_state or -cont_initial_md "
+              "state (each column's n, n u, E scaled by one factor: u and T kept, the total mass kept; from -seed), "
+              "to break the state's symmetry in a continuation; 0: the state as stored (not used on restart)",
               Range::right_open(0, 0.5))
         .restartable()
         .boolean("profiles", false, "accumulate vertical profiles n(z), T(z), u_z(z), z_cm at -cont_profile_phases")
