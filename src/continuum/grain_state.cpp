@@ -6,7 +6,6 @@
 
 #include "continuum/kernels/model.hpp"
 #include "core/error.hpp"
-#include "core/units.hpp"
 
 namespace continuum {
 
@@ -43,8 +42,7 @@ std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& 
   // plane per pass plus one (which stays empty, so its reflection adds nothing: the same values as the whole
   // column's), so a rank holds ~ndof doubles per cell of the layer, not of the grid.
   const int passes = smoothing_passes(g.smoothing, g.dz);
-  // (With the solid-fraction cap the excess may climb above that: then the whole column is stored.)
-  const int nz = g.nu_cap > 0 ? g.nz : std::min(g.nz, int(std::floor((zmax + 0.5) / g.dz)) + passes + 2);
+  const int nz = std::min(g.nz, int(std::floor((zmax + 0.5) / g.dz)) + passes + 2);
   // The grains' mass, momentum and kinetic energy per cell, column-major: sums[(c * nz + k) * ndof + d].
   std::vector<double> sums(columns * std::uint64_t(nz) * ndof, 0.0);
   // The fractions of a sphere at coordinate c between the faces of cells 0..n-1 of edge d (periodic: the
@@ -89,29 +87,9 @@ std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& 
       std::copy(tmp.begin(), tmp.end(), m);
     }
   }
-  const double volume = g.dx * g.dy * g.dz;
-  // The solid-fraction cap: from the plate up, a cell's share above nu_cap moves on to the cell above it,
-  // with its momentum and energy in proportion (every total kept; u and T of the moved share its cell's).
-  if (g.nu_cap > 0) {
-    const double cap = g.nu_cap * volume * 6.0 / core::pi;  // grains per cell at nu_cap
-    for (std::uint64_t c = 0; c < columns; ++c) {
-      double* m = &sums[c * std::uint64_t(nz) * ndof];
-      for (int k = 0; k + 1 < nz; ++k) {
-        if (m[k * ndof] <= cap) continue;
-        const double f = (m[k * ndof] - cap) / m[k * ndof];
-        for (int d = 0; d < ndof; ++d) {
-          const double moved = f * m[k * ndof + d];
-          m[k * ndof + d] -= moved;
-          m[(k + 1) * ndof + d] += moved;
-        }
-      }
-      if (m[(nz - 1) * ndof] > cap)
-        throw core::Error("the grains of a column do not fit under the ceiling at the solid fraction cap " +
-                          std::to_string(g.nu_cap));
-    }
-  }
   // Per cell: the grains' sums over the cell volume, plus the floor's atmosphere at rest at T_floor; a cell
   // whose temperature is below T_floor (one grain's velocity: none) is raised to it.
+  const double volume = g.dx * g.dy * g.dz;
   std::vector<double> out(count * ndof);
   for (std::uint64_t cell = first; cell < first + count; ++cell) {
     const std::uint64_t c = cell % columns, k = cell / columns;

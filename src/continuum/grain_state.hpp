@@ -28,7 +28,6 @@ struct GrainGrid {
   int nx = 1, ny = 1, nz = 1;
   double dx = 1, dy = 1, dz = 1;  // lx = nx dx, ly = ny dy (periodic), height = nz dz
   double smoothing = 0.35;        // standard deviation of the vertical density filter [sigma]; 0: none
-  double nu_cap = 0;              // after the filter, solid fraction above it moves up the column; 0: none
   double density_floor = 1e-9;    // added to every cell (the near vacuum)
   double temperature_floor = 1e-6;
 };

@@ -118,12 +118,6 @@ const core::ParamTable& options_table() {
               "alike: the packing's layers are below the continuum's scale); 0: none (not used on restart)",
               Range::closed(0, 5))
         .restartable()
-        .real("initial_md_nu_cap", 0, "1",
-              "after the filter, the -cont_initial_md state's solid fraction above this moves up its column (mass, "
-              "momentum, energy kept): a packing deposited past -cont_nu_max decompresses explosively where the "
-              "dense transport is capped (-cont_nu_transport); 0: none (not used on restart)",
-              Range::closed(0, 0.64))
-        .restartable()
         .real("initial_state_noise", 0, "1",
               "relative amplitude of a random column perturbation of the -cont_initial_state or -cont_initial_md "
               "state (each column's n, n u, E scaled by one factor: u and T kept, the total mass kept; from -seed), "
@@ -281,7 +275,6 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   if (!r.initial_md.empty() && !r.initial_state.empty())
     throw core::Error("options -cont_initial_md and -cont_initial_state both give the initial state: give one");
   r.initial_md_smoothing = c.real("cont_initial_md_smoothing");
-  r.initial_md_nu_cap = c.real("cont_initial_md_nu_cap");
   r.initial_state_noise = c.real("cont_initial_state_noise");
   if (r.initial_state_noise > 0 && r.initial_state.empty() && r.initial_md.empty())
     throw core::Error("option -cont_initial_state_noise = " + c.text("cont_initial_state_noise") +

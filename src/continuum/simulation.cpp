@@ -126,7 +126,6 @@ std::vector<double> Simulation::read_initial_md(std::uint64_t first, std::uint64
   grid.density_floor = st.model.density_floor;
   grid.temperature_floor = st.model.temperature_floor;
   grid.smoothing = m_run.initial_md_smoothing;
-  grid.nu_cap = m_run.initial_md_nu_cap;
   try {
     return grain_state(grains, grid, first, count);
   } catch (const core::Error& e) {

@@ -169,44 +169,6 @@ TEST(GrainState, MomentumAndEnergyAreTheGrainsAndTheTemperatureTheirVariance) {
   EXPECT_NEAR((lone[4] / lone[0] - 0.5 * (lone[1] / lone[0]) * (lone[1] / lone[0])) / 1.5, g.temperature_floor, 1e-12);
 }
 
-TEST(GrainState, TheSolidFractionCapMovesTheExcessUpItsColumn) {
-  // A packing deposited past nu_max (30 grains in one 2 x 2 column between 0.5 and 4 sigma: nu up to ~1.4) with
-  // nu_cap = 0.6: no cell above 0.6 (the floor aside), the column's mass, momentum and energy the same as without
-  // the cap (1e-12), the other columns unchanged, and its centre of mass higher; 300 grains (65 sigma of packing
-  // at 0.6) do not fit under the 10 sigma ceiling: an error.
-  continuum::GrainGrid g = grid();
-  const core::Philox rng(9, core::Stream::pattern_test);
-  std::vector<continuum::Grain> grains(30);
-  for (std::size_t q = 0; q < grains.size(); ++q) {
-    const auto r = rng.uniforms(q, 0);
-    grains[q] = {0.5 + r[0], 0.5 + r[1], 0.5 + 3.5 * r[2], r[3] - 0.5, 0.2, 0.1};
-  }
-  const auto free = continuum::grain_state(grains, g, 0, 12 * 40);
-  g.nu_cap = 0.6;
-  const auto capped = continuum::grain_state(grains, g, 0, 12 * 40);
-  double tot_f[5] = {0, 0, 0, 0, 0}, tot_c[5] = {0, 0, 0, 0, 0}, mz_f = 0, mz_c = 0, numax = 0, numax_free = 0;
-  for (int c = 0; c < 12 * 40; ++c)
-    for (int d = 0; d < 5; ++d) {
-      tot_f[d] += free[std::size_t(c) * 5 + d];
-      tot_c[d] += capped[std::size_t(c) * 5 + d];
-      if (d == 0) {
-        const double z = (c / 12 + 0.5) * 0.25;
-        mz_f += free[std::size_t(c) * 5] * z;
-        mz_c += capped[std::size_t(c) * 5] * z;
-        numax = std::max(numax, capped[std::size_t(c) * 5] * pi / 6);
-        numax_free = std::max(numax_free, free[std::size_t(c) * 5] * pi / 6);
-      }
-    }
-  EXPECT_GT(numax_free, 0.8);
-  EXPECT_LT(numax, 0.6 + 1e-8);  // the floor adds 5e-10
-  for (int d = 0; d < 5; ++d) EXPECT_NEAR(tot_c[d], tot_f[d], 1e-12 * std::max(1.0, std::abs(tot_f[d]))) << d;
-  EXPECT_GT(mz_c / tot_c[0], mz_f / tot_f[0] + 0.1);
-  for (int c = 1; c < 12; ++c)  // the other columns: untouched
-    for (int k = 0; k < 40; ++k) EXPECT_EQ(capped[std::size_t(12 * k + c) * 5], free[std::size_t(12 * k + c) * 5]);
-  std::vector<continuum::Grain> many(300, grains[0]);
-  EXPECT_THROW(continuum::grain_state(many, g, 0, 12 * 40), core::Error);
-}
-
 TEST(GrainState, GrainsOutsideTheGridAreRefused) {
   const continuum::GrainGrid g = grid();  // height 10 sigma
   for (double z : {0.49, 9.6}) {
