@@ -91,9 +91,9 @@ std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& 
   // whose temperature is below T_floor (one grain's velocity: none) is raised to it.
   const double volume = g.dx * g.dy * g.dz;
   std::vector<double> out(count * ndof);
+  static constexpr double empty[ndof] = {0, 0, 0, 0, 0};  // the sums above the stored planes
   for (std::uint64_t cell = first; cell < first + count; ++cell) {
     const std::uint64_t c = cell % columns, k = cell / columns;
-    static constexpr double empty[ndof] = {0, 0, 0, 0, 0};  // above the stored planes
     const double* s = k < std::uint64_t(nz) ? &sums[(c * std::uint64_t(nz) + k) * ndof] : empty;
     double* U = &out[(cell - first) * ndof];
     U[0] = g.density_floor + s[0] / volume;

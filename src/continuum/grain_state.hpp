@@ -27,18 +27,18 @@ struct Grain {
 struct GrainGrid {
   int nx = 1, ny = 1, nz = 1;
   double dx = 1, dy = 1, dz = 1;  // lx = nx dx, ly = ny dy (periodic), height = nz dz
-  double smoothing = 0.35;        // standard deviation of the vertical density filter [sigma]; 0: none
+  double smoothing = 0.35;        // standard deviation of the vertical filter [sigma]; 0: none
   double density_floor = 1e-9;    // added to every cell (the near vacuum)
   double temperature_floor = 1e-6;
 };
 
-// Conserved values (n, n u, E; ndof per cell) of cells [first, first + count) of the natural order (x
-// fastest, then y, then z); every call computes the whole density field, so any split of the range gives
-// the same values. Grains must lie inside the box: 0.5 <= z <= height - 0.5 to 1e-9 sigma (else
-// core::Error); x and y are wrapped into the periodic box.
-
 // The number of (1, 2, 1)/4 passes whose standard deviation sqrt(passes / 2) dz is nearest `smoothing`.
 int smoothing_passes(double smoothing, double dz);
+
+// Conserved values (n, n u, E; ndof per cell) of cells [first, first + count) of the natural order (x
+// fastest, then y, then z); every call deposits all grains on every column (the planes they and the filter
+// reach), so any split of the range gives the same values. Grains must lie inside the box: 0.5 <= z <=
+// height - 0.5 to 1e-9 sigma (else core::Error); x and y are wrapped into the periodic box.
 std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& grid, std::uint64_t first,
                                 std::uint64_t count);
 

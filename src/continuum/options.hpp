@@ -23,11 +23,11 @@ struct RunSettings {
   int nx = 1, ny = 1, nz = 160;
   double initial_temperature = 0.1;
   double initial_noise = 0.01;
-  std::string initial_state;  // a checkpoint whose /state is the initial condition (empty: the slab)
-  std::string initial_md;          // an MD checkpoint whose grains give the initial condition (empty: none)
-  double initial_md_smoothing = 0.35;  // vertical filter of the -cont_initial_md density [sigma]
-  double initial_state_noise = 0;  // relative amplitude of the column perturbation of initial_state's state
-  int initial_mode = 0;       // 0: random columns; m >= 1: the (m, 0) lateral mode (linear-stability runs)
+  std::string initial_state;           // a checkpoint whose /state is the initial condition (empty: the slab)
+  std::string initial_md;              // an MD checkpoint whose grains give the initial condition (empty: none)
+  double initial_md_smoothing = 0.35;  // vertical filter of the -cont_initial_md state [sigma]
+  double initial_state_noise = 0;      // relative amplitude of the column perturbation of a loaded state
+  int initial_mode = 0;                // 0: random columns; m >= 1: the (m, 0) lateral mode (linear-stability runs)
   int profile_phases = 8;
   bool profiles = false;
   bool floor_conserve = true;  // remove the density floor's mass at every cycle's end (Solver::restore_mass)
