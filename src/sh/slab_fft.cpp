@@ -57,6 +57,7 @@ SlabFft::SlabFft(MPI_Comm comm, int nx, int ny) : m_comm(comm), m_nx(nx), m_ny(n
   m_cstride = round_up(std::size_t(nxh()), buffer_alignment / sizeof(Complex));
   m_sstride = round_up(std::size_t(ny), buffer_alignment / sizeof(Complex));
   m_real = AlignedBuffer<double>(std::max<std::size_t>(1, std::size_t(m_rows.count)) * m_rstride);
+  m_row = AlignedBuffer<double>(m_rstride);
   m_rowc = AlignedBuffer<Complex>(std::max<std::size_t>(1, std::size_t(m_rows.count)) * m_cstride);
   m_colwork = AlignedBuffer<Complex>(std::size_t(kCols) * m_sstride);
   m_colout = AlignedBuffer<Complex>(std::size_t(kCols) * m_sstride);
@@ -177,14 +178,14 @@ void SlabFft::columns_to_rows(const Complex* spec) {
               std::size_t(m_rows.count), m_rows.count, m_all_cols[p].count);
 }
 
-void SlabFft::row_r2c(int jl) {
-  fftw_execute_dft_r2c(m_r2c, m_real.data() + std::size_t(jl) * m_rstride,
-                       fc(m_rowc.data() + std::size_t(jl) * m_cstride));
+// FFTW's new-array execute: `row` has the alignment of m_real's rows (AlignedBuffer, padded stride), as
+// the plans require.
+void SlabFft::row_r2c(int jl, const double* row) {
+  fftw_execute_dft_r2c(m_r2c, const_cast<double*>(row), fc(m_rowc.data() + std::size_t(jl) * m_cstride));
 }
 
-void SlabFft::row_c2r(int jl) {
-  fftw_execute_dft_c2r(m_c2r, fc(m_rowc.data() + std::size_t(jl) * m_cstride),
-                       m_real.data() + std::size_t(jl) * m_rstride);
+void SlabFft::row_c2r(int jl, double* row) {
+  fftw_execute_dft_c2r(m_c2r, fc(m_rowc.data() + std::size_t(jl) * m_cstride), row);
 }
 
 void SlabFft::finish_forward(Complex* spec) {
@@ -200,7 +201,7 @@ void SlabFft::finish_forward(Complex* spec) {
 }
 
 void SlabFft::forward(Complex* spec) {
-  for (int jl = 0; jl < m_rows.count; ++jl) row_r2c(jl);
+  for (int jl = 0; jl < m_rows.count; ++jl) row_r2c(jl, real_row(jl));
   finish_forward(spec);
 }
 
@@ -216,7 +217,7 @@ void make_hermitian(Complex* c, int n) {
 
 void SlabFft::backward(const Complex* spec) {
   columns_to_rows(spec);
-  for (int jl = 0; jl < m_rows.count; ++jl) row_c2r(jl);
+  for (int jl = 0; jl < m_rows.count; ++jl) row_c2r(jl, real_row(jl));
 }
 
 void SlabFft::round_trip(const Complex* in, Complex* out, RowOp op, void* ctx) {
@@ -232,21 +233,22 @@ void SlabFft::round_trip(const Complex* in, RowOp op, void* ctx, ColumnOp col_op
 }
 
 void SlabFft::row_pass(RowOp op, void* ctx) {
-  // Row by row (c2r, op, r2c) when the local real field would not stay in cache between passes (256 KiB:
-  // half an L2 of the machines measured); below that, each pass over all rows is faster (42^2: the
-  // interleaved rows were ~1.5 % slower, 1024^2: 0.1 FFT pair faster; docs/benchmarks.md).
+  // Row by row (c2r, op, r2c) in the one-row scratch when the local real field would not stay in cache
+  // between passes (256 KiB: half an L2 of the machines measured), so the field's 8 bytes per point are
+  // neither written back nor read again (1024^2 on 1 rank: 8 MiB less traffic per step than the same
+  // loop over m_real's rows; docs/benchmarks.md); below that, each pass over all rows is faster (42^2:
+  // the interleaved rows were ~1.5 % slower). Same plans, same bits.
   const std::size_t field_bytes = std::size_t(m_rows.count) * std::size_t(m_nx) * sizeof(double);
-  auto row = [&](int jl) { return m_real.data() + std::size_t(jl) * m_rstride; };
   if (field_bytes > (std::size_t(256) << 10)) {
     for (int jl = 0; jl < m_rows.count; ++jl) {
-      row_c2r(jl);
-      op(ctx, row(jl), m_nx);
-      row_r2c(jl);
+      row_c2r(jl, m_row.data());
+      op(ctx, m_row.data(), m_nx);
+      row_r2c(jl, m_row.data());
     }
   } else {
-    for (int jl = 0; jl < m_rows.count; ++jl) row_c2r(jl);
-    for (int jl = 0; jl < m_rows.count; ++jl) op(ctx, row(jl), m_nx);
-    for (int jl = 0; jl < m_rows.count; ++jl) row_r2c(jl);
+    for (int jl = 0; jl < m_rows.count; ++jl) row_c2r(jl, real_row(jl));
+    for (int jl = 0; jl < m_rows.count; ++jl) op(ctx, real_row(jl), m_nx);
+    for (int jl = 0; jl < m_rows.count; ++jl) row_r2c(jl, real_row(jl));
   }
 }
 

@@ -66,8 +66,9 @@ class SlabFft {
   void backward(const Complex* spec);  // real() = unnormalised inverse DFT(spec); spec is preserved
   // out = DFT(op(unnormalised inverse DFT(in))) with op applied to each real row (x fastest, nx values):
   // backward(in), op on every row of real(), forward(out), with the same bits; on a local field too
-  // large for the cache, row by row (c2r, op, r2c while the row is in cache) instead of three passes
-  // over the whole real field. real() holds op's rows afterwards. in and out may be the same array.
+  // large for the cache, row by row (c2r, op, r2c while the row is in cache, in a one-row scratch of
+  // real()'s alignment, so the real field is not touched at all) instead of three passes over the whole
+  // real field. real() is left undefined. in and out may be the same array.
   using RowOp = void (*)(void* ctx, double* row, int nx);
   void round_trip(const Complex* in, Complex* out, RowOp op, void* ctx);
   // The same, but each column of the result (local column ml, ny values, the kx = 0 and nx/2 columns
@@ -89,8 +90,9 @@ class SlabFft {
   void rows_to_columns(Complex* spec, ColumnOp col_op = nullptr, void* col_ctx = nullptr);
   void row_pass(RowOp op, void* ctx);         // m_rowc -> op on every real row -> m_rowc
   void columns_to_rows(const Complex* spec);  // spec -> m_rowc: column c2c and transpose
-  void row_r2c(int jl);                       // m_real row jl -> m_rowc row jl
-  void row_c2r(int jl);                       // m_rowc row jl -> m_real row jl
+  void row_r2c(int jl, const double* row);    // real row (m_real's alignment) -> m_rowc row jl
+  void row_c2r(int jl, double* row);          // m_rowc row jl -> real row
+  double* real_row(int jl) { return m_real.data() + std::size_t(jl) * m_rstride; }
   void finish_forward(Complex* spec);         // m_rowc -> spec: transpose, column c2c, Hermitian columns
 
   MPI_Comm m_comm;
@@ -100,6 +102,7 @@ class SlabFft {
   std::vector<Block> m_all_rows, m_all_cols;
   std::size_t m_rstride, m_cstride, m_sstride;
   AlignedBuffer<double> m_real;      // rows x rstride
+  AlignedBuffer<double> m_row;       // rstride: the row-by-row pass's one row
   AlignedBuffer<Complex> m_rowc;     // rows x cstride: r2c output / c2r input
   static constexpr int kCols = 8;    // columns per block of the fused transpose + column c2c
   AlignedBuffer<Complex> m_colwork;  // kCols x sstride: the column transforms' out-of-place side
