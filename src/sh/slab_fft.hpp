@@ -92,8 +92,8 @@ class SlabFft {
   void columns_to_rows(const Complex* spec);  // spec -> m_rowc: column c2c and transpose
   void row_r2c(int jl, const double* row);    // real row (m_real's alignment) -> m_rowc row jl
   void row_c2r(int jl, double* row);          // m_rowc row jl -> real row
-  double* real_row(int jl) { return m_real.data() + std::size_t(jl) * m_rstride; }
   void finish_forward(Complex* spec);         // m_rowc -> spec: transpose, column c2c, Hermitian columns
+  double* real_row(int jl) { return m_real.data() + std::size_t(jl) * m_rstride; }
 
   MPI_Comm m_comm;
   int m_size = 1, m_rank = 0;
