@@ -87,6 +87,36 @@ std::vector<double> grain_state(std::span<const Grain> grains, const GrainGrid& 
       std::copy(tmp.begin(), tmp.end(), m);
     }
   }
+  // Detached mass (min_density > 0): a column's layer is its cells from the plate (or from its first cell
+  // holding at least min_density grains per unit volume) up to below the first that holds less; the sums
+  // above (a sphere's edge just across a face, the filter's tails, lone grains flying above the layer:
+  // blobs and fringes in the near vacuum, where an MD start's first steps can throw tenuous ejecta at
+  // |u| ~ 1e7, docs/continuum.md "From the MD's state") go into the layer's top cell. Moves of sums: every
+  // column's totals are kept, and a merged cell's temperature stays >= 0 (the kinetic energy of summed
+  // momenta is at most the sum of theirs). A column with no such cell keeps its sums where they are.
+  if (g.min_density > 0) {
+    const double m_min = g.min_density * g.dx * g.dy * g.dz;
+    auto move = [](double* m, int from, int to) {
+      for (int d = 0; d < ndof; ++d) {
+        m[to * ndof + d] += m[from * ndof + d];
+        m[from * ndof + d] = 0;
+      }
+    };
+    for (std::uint64_t c = 0; c < columns; ++c) {
+      double* m = &sums[c * std::uint64_t(nz) * ndof];
+      int top = 0;  // the first light cell from the plate up: the layer ends below it
+      while (top < nz && m[top * ndof] >= m_min) ++top;
+      if (top == 0) {  // a light plate cell: the layer starts at the column's first heavy cell
+        int base = 0;
+        while (base < nz && m[base * ndof] < m_min) ++base;
+        if (base == nz) continue;  // no heavy cell: the column keeps its sums
+        for (int k = 0; k < base; ++k) move(m, k, base);
+        top = base + 1;
+        while (top < nz && m[top * ndof] >= m_min) ++top;
+      }
+      for (int k = top; k < nz; ++k) move(m, k, top - 1);
+    }
+  }
   // Per cell: the grains' sums over the cell volume, plus the floor's atmosphere at rest at T_floor; a cell
   // whose temperature is below T_floor (one grain's velocity: none) is raised to it.
   const double volume = g.dx * g.dy * g.dz;

@@ -11,7 +11,10 @@
 // a packing's layers (the planes through its grains' centres reach a solid fraction of 0.9) are structure
 // below the continuum's scale and would put cells past close packing. A cell's u is its momentum over its
 // mass and its T the velocity variance of the grains weighted alike, >= 0 (a convex combination), raised
-// to the temperature floor where below it (a cell reached by one grain only). Mass, momentum and the
+// to the temperature floor where below it (a cell reached by one grain only). With min_density > 0, after
+// the filter each column's layer ends below its first cell (from the plate up) holding less than
+// min_density grains per unit volume, and all the sums above it (the fringe, lone grains above the layer)
+// go into the layer's top cell (light cells at the plate into its first cell). Mass, momentum and the
 // energy are the grains' (plate frame) to rounding, plus the floor's atmosphere at rest.
 #include <cstdint>
 #include <span>
@@ -28,6 +31,7 @@ struct GrainGrid {
   int nx = 1, ny = 1, nz = 1;
   double dx = 1, dy = 1, dz = 1;  // lx = nx dx, ly = ny dy (periodic), height = nz dz
   double smoothing = 0.35;        // standard deviation of the vertical filter [sigma]; 0: none
+  double min_density = 0;         // detached mass: see grain_state(); 0: none [grains per sigma^3]
   double density_floor = 1e-9;    // added to every cell (the near vacuum)
   double temperature_floor = 1e-6;
 };

@@ -55,6 +55,10 @@ const core::ParamTable& options_table() {
         .real("temperature_floor", 1e-6, "m g sigma", "temperature floor T_floor", Range::left_open(0, 1))
         .real("temperature_max", 50, "m g sigma", "temperature ceiling T_max (clipped after each step); 0: none",
               Range::nonnegative(1e8))
+        .real("speed_max", 0, "sqrt(g sigma)",
+              "speed ceiling u_max: a cell faster after a step is slowed to it, its internal energy kept (the "
+              "near vacuum's ejecta); 0: none",
+              Range::nonnegative(1e8))
         .real("diffusivity_max", 3, "sigma sqrt(g sigma)",
               "cap on mu/n, lambda/n and kappa/(3n/2) (dilute region); 0 switches it off", Range::nonnegative(1e6))
         .choice("flux", "muscl_z", {"central", "rusanov", "muscl", "muscl_z"},
@@ -117,6 +121,12 @@ const core::ParamTable& options_table() {
               "standard deviation of the vertical filter on the -cont_initial_md state (mass, momentum and energy "
               "alike: the packing's layers are below the continuum's scale); 0: none (not used on restart)",
               Range::closed(0, 5))
+        .restartable()
+        .real("initial_md_min_density", 0, "sigma^-3",
+              "the -cont_initial_md state's detached mass: each column's layer ends below its first cell holding "
+              "fewer grains per unit volume, and the mass, momentum and energy above (sphere edges, filter tails, "
+              "lone grains above the layer) go into the layer's top cell; 0: none (not used on restart)",
+              Range::closed(0, 0.1))
         .restartable()
         .real("initial_state_noise", 0, "1",
               "relative amplitude of a random column perturbation of the -cont_initial_state or -cont_initial_md "
@@ -238,6 +248,7 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   s.active_margin = int(std::ceil(c.real("cont_active_margin") / dz - 1e-9));
   m.temperature_floor = c.real("cont_temperature_floor");
   m.temperature_max = c.real("cont_temperature_max");
+  m.speed_max = c.real("cont_speed_max");
   m.lateral_dissipation = c.real("cont_lateral_dissipation");
   m.lateral_shock = c.real("cont_lateral_shock");
   m.diffusivity_max = c.real("cont_diffusivity_max");
@@ -275,6 +286,7 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   if (!r.initial_md.empty() && !r.initial_state.empty())
     throw core::Error("options -cont_initial_md and -cont_initial_state both give the initial state: give one");
   r.initial_md_smoothing = c.real("cont_initial_md_smoothing");
+  r.initial_md_min_density = c.real("cont_initial_md_min_density");
   r.initial_state_noise = c.real("cont_initial_state_noise");
   if (r.initial_state_noise > 0 && r.initial_state.empty() && r.initial_md.empty())
     throw core::Error("option -cont_initial_state_noise = " + c.text("cont_initial_state_noise") +

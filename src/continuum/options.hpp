@@ -26,6 +26,7 @@ struct RunSettings {
   std::string initial_state;           // a checkpoint whose /state is the initial condition (empty: the slab)
   std::string initial_md;              // an MD checkpoint whose grains give the initial condition (empty: none)
   double initial_md_smoothing = 0.35;  // vertical filter of the -cont_initial_md state [sigma]
+  double initial_md_min_density = 0;   // the -cont_initial_md state's detached-mass threshold [sigma^-3]
   double initial_state_noise = 0;      // relative amplitude of the column perturbation of a loaded state
   int initial_mode = 0;                // 0: random columns; m >= 1: the (m, 0) lateral mode (linear-stability runs)
   int profile_phases = 8;

@@ -1,8 +1,12 @@
 #pragma once
 // The floors applied after every step (pure kernel): a cell with n < n_floor is reset to n_floor at
-// rest with T = T_floor; a cell with T < T_floor gets the energy that raises it to T_floor, a cell with
-// T > T_max (if T_max > 0) loses the energy above T_max. What was added (negative: removed) is returned
-// so the driver can report it (docs/continuum.md: its effect on the observables).
+// rest with T = T_floor; a cell faster than u_max (if u_max > 0) is slowed to it, its internal energy
+// kept; a cell with T < T_floor gets the energy that raises it to T_floor, a cell with T > T_max (if
+// T_max > 0) loses the energy above T_max. What the floors add is returned (energy_added, mass_added) so
+// the driver can report it (docs/continuum.md: its effect on the observables); what the two ceilings
+// remove is not summed (in the near vacuum's ejecta of an MD start it reaches ~1e20, beyond the exact
+// sums' range; docs/continuum.md "From the MD's state"), only counted: temperature_cells (with the T
+// floor's), speed_cells and speed_seen.
 #include "continuum/kernels/grid_box.hpp"
 #include "continuum/kernels/model.hpp"
 #include "core/exact_sum.hpp"
@@ -14,6 +18,9 @@ struct FloorReport {
   // the same totals on any rank count.
   core::ExactSum mass_added, energy_added;
   long long density_cells = 0, temperature_cells = 0;  // clipped cells (temperature: floor or ceiling)
+  long long speed_cells = 0;                           // cells slowed to the speed ceiling
+  double speed_seen = 0;                               // the fastest of them, before (a maximum: exact)
+  long long runaway_terms = 0;                         // terms beyond runaway_term, counted, not summed
   long long negative_cells = 0;  // of which with n < 0 or T < 0: a positivity failure of the scheme itself
   // T < 0 in the near-vacuum (n < vacuum_factor n_floor), counted apart from negative_cells: there the
   // atmosphere falls ballistically and cold, its kinetic energy ~100-1000 times its internal energy
@@ -26,7 +33,14 @@ struct FloorReport {
 struct FloorTotals {
   double mass_added = 0, energy_added = 0;
   long long density_cells = 0, temperature_cells = 0, negative_cells = 0, vacuum_negative_cells = 0;
+  long long speed_cells = 0;
+  double speed_seen = 0;
+  long long runaway_terms = 0;
 };
+
+// A floor's term larger than this (per unit cell volume; the dense layer holds ~3 m g sigma per sigma^3) is
+// a runaway cell's, not summed (enforce_floors).
+inline constexpr double runaway_term = 1e6;
 
 inline constexpr double vacuum_factor = 10.0;
 // Below this density a cell is near-vacuum atmosphere (the raw-negative split, the conservative floor).

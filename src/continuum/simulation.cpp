@@ -126,6 +126,7 @@ std::vector<double> Simulation::read_initial_md(std::uint64_t first, std::uint64
   grid.density_floor = st.model.density_floor;
   grid.temperature_floor = st.model.temperature_floor;
   grid.smoothing = m_run.initial_md_smoothing;
+  grid.min_density = m_run.initial_md_min_density;
   try {
     return grain_state(grains, grid, first, count);
   } catch (const core::Error& e) {
@@ -196,6 +197,10 @@ RunSummary Simulation::run() {
     fr.negative_cells = f.attr_int("/checkpoint", "negative_cells");
     if (f.has_attr("/checkpoint", "vacuum_negative_cells"))  // written since 2026-12-13
       fr.vacuum_negative_cells = f.attr_int("/checkpoint", "vacuum_negative_cells");
+    if (f.has_attr("/checkpoint", "speed_cells"))  // written since 2026-12-24
+      fr.speed_cells = f.attr_int("/checkpoint", "speed_cells");
+    if (f.has_attr("/checkpoint", "speed_seen")) fr.speed_seen = f.attr_double("/checkpoint", "speed_seen");
+    if (f.has_attr("/checkpoint", "runaway_terms")) fr.runaway_terms = f.attr_int("/checkpoint", "runaway_terms");
     solver.set_floors_local(rank == 0 ? fr : FloorReport{});
     if (f.has_attr("/checkpoint", "rejected_steps"))  // written since 2026-12-24
       solver.set_rejected_steps(f.attr_int("/checkpoint", "rejected_steps"));
@@ -287,6 +292,9 @@ RunSummary Simulation::run() {
       f.set_attr("/checkpoint", "floor_temperature_cells", fr.temperature_cells);
       f.set_attr("/checkpoint", "negative_cells", fr.negative_cells);
       f.set_attr("/checkpoint", "vacuum_negative_cells", fr.vacuum_negative_cells);
+      f.set_attr("/checkpoint", "speed_cells", fr.speed_cells);
+      f.set_attr("/checkpoint", "speed_seen", fr.speed_seen);
+      f.set_attr("/checkpoint", "runaway_terms", fr.runaway_terms);
       f.set_attr("/checkpoint", "rejected_steps", solver.rejected_steps());
       f.write_all<double>("/averages", std::span<const double>(avg.data(), Averages::size), {Averages::size});
       f.write_all<std::uint64_t>("/policy_counts", std::span<const std::uint64_t>(counts), {counts.size()});
@@ -393,6 +401,7 @@ RunSummary Simulation::run() {
                         {"floor_mass_removed", floor_removed / mass0},
                         {"negative_cells", double(fr.negative_cells)},
                         {"vacuum_negative_cells", double(fr.vacuum_negative_cells)},
+                        {"speed_cells", double(fr.speed_cells)},
                         {"rejected_steps", double(solver.rejected_steps())}});
         if (m_run.zcm_every > 0 && static_cast<long long>(std::floor(label + 1e-9)) % m_run.zcm_every == 0) {
           const std::size_t rows = rank == 0 ? z.data.size() : 0;
@@ -460,6 +469,9 @@ RunSummary Simulation::run() {
     series->summary("floor_mass_removed", floor_removed / mass0);
     series->summary("floor_energy", fr.energy_added);
     series->summary("rejected_steps", double(solver.rejected_steps()));
+    series->summary("speed_cells", double(fr.speed_cells));
+    series->summary("speed_seen", fr.speed_seen);
+    series->summary("floor_runaway_terms", double(fr.runaway_terms));
     char line[512];
     std::snprintf(line, sizeof line,
                   "continuum gamma %.4g f* %.4g %gx%g: <psi^2> = %.6g +- %.2g, P_max = %.4g +- %.2g, <z_cm> = %.5g "

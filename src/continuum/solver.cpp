@@ -459,6 +459,9 @@ void Solver::add_floor_report(const FloorReport& fr) {
   m_floors.temperature_cells += fr.temperature_cells;
   m_floors.negative_cells += fr.negative_cells;
   m_floors.vacuum_negative_cells += fr.vacuum_negative_cells;
+  m_floors.speed_cells += fr.speed_cells;
+  m_floors.speed_seen = std::max(m_floors.speed_seen, fr.speed_seen);
+  m_floors.runaway_terms += fr.runaway_terms;
 }
 
 std::array<core::ExactSum, 2> Solver::floor_sums_total() const {
@@ -469,10 +472,10 @@ std::array<core::ExactSum, 2> Solver::floor_sums_total() const {
 
 FloorTotals Solver::floors_total() const {
   const auto sums = floor_sums_total();
-  long long c[4] = {m_floors.density_cells, m_floors.temperature_cells, m_floors.negative_cells,
-                    m_floors.vacuum_negative_cells},
-            gc[4];
-  MPI_Allreduce(c, gc, 4, MPI_LONG_LONG, MPI_SUM, m_comm);
+  long long c[6] = {m_floors.density_cells,         m_floors.temperature_cells, m_floors.negative_cells,
+                    m_floors.vacuum_negative_cells, m_floors.speed_cells,       m_floors.runaway_terms},
+            gc[6];
+  MPI_Allreduce(c, gc, 6, MPI_LONG_LONG, MPI_SUM, m_comm);
   const double v = m_settings.cell_volume();
   FloorTotals r;
   r.mass_added = sums[0].value() * v;
@@ -481,6 +484,9 @@ FloorTotals Solver::floors_total() const {
   r.temperature_cells = gc[1];
   r.negative_cells = gc[2];
   r.vacuum_negative_cells = gc[3];
+  r.speed_cells = gc[4];
+  r.runaway_terms = gc[5];
+  MPI_Allreduce(&m_floors.speed_seen, &r.speed_seen, 1, MPI_DOUBLE, MPI_MAX, m_comm);
   return r;
 }
 

@@ -178,3 +178,53 @@ TEST(GrainState, GrainsOutsideTheGridAreRefused) {
   const std::vector<continuum::Grain> ok = {{1, 1, 0.5, 0, 0, 0}, {1, 1, 9.5, 0, 0, 0}};
   EXPECT_NO_THROW(continuum::grain_state(ok, g, 0, 10));
 }
+
+TEST(GrainState, DetachedMassGoesIntoTheLayersTopCell) {
+  // -cont_initial_md_min_density: a layer of 288 random grains below 3.5 sigma (24 per column) and one lone
+  // grain flying at 7.3 sigma. With the threshold each column's totals of n, n u and E are the same as
+  // without it (to rounding, 1e-12: sums moved, not made), no cell above a column's layer top holds more
+  // than the floor, every layer cell holds at least the threshold, and the lone grain's mass (1 x its
+  // lateral fractions) has come down into its columns' top cells; the same values on any split of the range.
+  continuum::GrainGrid g = grid();
+  const core::Philox rng(9, core::Stream::pattern_test);
+  std::vector<continuum::Grain> grains;
+  for (int q = 0; q < 288; ++q) {
+    const auto r = rng.uniforms(std::uint64_t(q), 0);
+    grains.push_back({8 * r[0], 6 * r[1], 0.5 + 3.0 * r[2], r[3] - 0.5, 0.2, -0.1});
+  }
+  grains.push_back({3.1, 2.9, 7.3, 0.4, -0.3, 1.5});
+  const std::uint64_t cells = 12 * 40;
+  const auto plain = continuum::grain_state(grains, g, 0, cells);
+  g.min_density = 1e-3;
+  const auto merged = continuum::grain_state(grains, g, 0, cells);
+  auto part = continuum::grain_state(grains, g, 0, 200);
+  const auto rest = continuum::grain_state(grains, g, 200, cells - 200);
+  part.insert(part.end(), rest.begin(), rest.end());
+  EXPECT_EQ(part, merged);
+  const double V = 2 * 2 * 0.25;
+  for (int c = 0; c < 12; ++c) {
+    double a[continuum::ndof] = {0, 0, 0, 0, 0}, b[continuum::ndof] = {0, 0, 0, 0, 0};
+    int top = 0;
+    while (top < 40 && merged[(std::size_t(top) * 12 + c) * continuum::ndof] - g.density_floor >= g.min_density) ++top;
+    ASSERT_GT(top, 4) << "column " << c << ": the layer reaches ~3 sigma";
+    for (int k = 0; k < 40; ++k) {
+      const double* p = &plain[(std::size_t(k) * 12 + c) * continuum::ndof];
+      const double* m = &merged[(std::size_t(k) * 12 + c) * continuum::ndof];
+      for (int d = 0; d < continuum::ndof; ++d) {
+        a[d] += p[d] * V;
+        b[d] += m[d] * V;
+      }
+      if (k >= top) {
+        EXPECT_EQ(m[0], g.density_floor) << "column " << c << " plane " << k;
+      }
+    }
+    for (int d = 0; d < 4; ++d) EXPECT_NEAR(b[d], a[d], 1e-12) << "column " << c << " value " << d;
+    // E: the same but for the temperature floor's raise of cells one grain reaches (T = 0 there: + 1.5 n
+    // T_floor per cell), which the lone grain's cells had and its merged top cell does not need.
+    EXPECT_NEAR(b[4], a[4], 1.5 * g.temperature_floor * a[0]) << "column " << c;
+  }
+  // The lone grain's column (x in [2, 4], y in [2, 4]: column 1 + 4 = 5) held its blob near 7.3 sigma before.
+  double above = 0;
+  for (int k = 24; k < 36; ++k) above += (plain[(std::size_t(k) * 12 + 5) * continuum::ndof] - g.density_floor) * V;
+  EXPECT_GT(above, 0.1);
+}

@@ -9,6 +9,7 @@
 // The time-step rates (also vectorised) are compared with the direct per-cell loop.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -537,6 +538,55 @@ TEST(Kernel, LidStepsEqualWithEitherGhostExchange) {
     for (std::size_t i = 0; i < state[0].size(); ++i) differ += std::memcmp(&state[0][i], &state[1][i], 8) != 0;
     EXPECT_EQ(differ, 0u) << "cells " << cells[0] << " x " << cells[1] << " x " << cells[2];
   }
+}
+
+TEST(Floors, SpeedCeilingSlowsAFastCellAndKeepsItsInternalEnergy) {
+  // -cont_speed_max: a near-vacuum cell at |u| = 30 (n = 1e-6, T = 2) is slowed to u_max = 20 along its
+  // direction with T kept, counted with the speed it had (30; the kinetic energy removed is not summed,
+  // see positivity.hpp); a cell at |u| = 10 is untouched; with the ceiling off (0, the default) neither changes.
+  // Round-off: E - kinetic in a cell whose kinetic energy is 150 times the internal one, ~1e-13 relative; bound 1e-10.
+  continuum::Box b;
+  b.global = b.size = b.ghost_size = {1, 1, 2};
+  continuum::ModelParams m;
+  const double n = 1e-6, T = 2.0, dir[3] = {0.6, -0.8, 0.0};
+  auto cell = [&](double speed, double* U) {
+    U[0] = n;
+    for (int d = 0; d < 3; ++d) U[1 + d] = n * speed * dir[d];
+    U[4] = n * (0.5 * speed * speed + 1.5 * T);
+  };
+  double u[2 * continuum::ndof], before[2 * continuum::ndof];
+  cell(30.0, u);
+  cell(10.0, u + continuum::ndof);
+  std::copy(u, u + 2 * continuum::ndof, before);
+  EXPECT_EQ(continuum::enforce_floors(b, m, u).speed_cells, 0);
+  EXPECT_TRUE(std::equal(u, u + 2 * continuum::ndof, before));
+  m.speed_max = 20;
+  const continuum::FloorReport r = continuum::enforce_floors(b, m, u);
+  EXPECT_EQ(r.speed_cells, 1);
+  EXPECT_EQ(r.temperature_cells, 0);
+  EXPECT_EQ(r.energy_added.value(), 0.0);  // the removed kinetic energy is not summed
+  EXPECT_NEAR(r.speed_seen, 30.0, 1e-12);
+  for (int d = 0; d < 3; ++d) EXPECT_NEAR(u[1 + d] / n, 20.0 * dir[d], 1e-12) << d;
+  const double kin = 0.5 * (u[1] * u[1] + u[2] * u[2] + u[3] * u[3]) / n;
+  EXPECT_NEAR((u[4] - kin) / (1.5 * n), T, 1e-10 * T);
+  EXPECT_TRUE(std::equal(u + continuum::ndof, u + 2 * continuum::ndof, before + continuum::ndof));
+}
+
+TEST(Floors, ARunawayCellsTermIsCountedNotSummed) {
+  // A cell below the density floor holding E = 1e20 (a near-vacuum ejecta cell of an MD start): it is reset
+  // as any other, its mass deficit summed, its energy term (-1e20, beyond the exact sums' range of 2^46)
+  // counted in runaway_terms instead of aborting the run; a plain reset beside it is summed as before.
+  continuum::Box b;
+  b.global = b.size = b.ghost_size = {1, 1, 2};
+  continuum::ModelParams m;
+  double u[2 * continuum::ndof] = {-1e-8, 1.0, 0.0, 0.0, 1e20, -1e-8, 0.0, 0.0, 0.0, 1e-3};
+  const continuum::FloorReport r = continuum::enforce_floors(b, m, u);
+  EXPECT_EQ(r.density_cells, 2);
+  EXPECT_EQ(r.runaway_terms, 1);
+  EXPECT_NEAR(r.mass_added.value(), 2 * (m.density_floor + 1e-8), 1e-20);
+  EXPECT_NEAR(r.energy_added.value(), 1.5 * m.density_floor * m.temperature_floor - 1e-3, 1e-15);  // the plain cell's
+  EXPECT_EQ(u[0], m.density_floor);
+  EXPECT_EQ(u[4], 1.5 * m.density_floor * m.temperature_floor);
 }
 
 TEST(Floors, ResetCountAndClassifyRawNegatives) {

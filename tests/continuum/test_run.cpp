@@ -295,6 +295,8 @@ TEST(Run, BadOptionsAreRejectedBeforeAnythingIsWritten) {
   expect_error({{"-cont_initial_state", dir + "/none.h5"}}, "-cont_initial_state");    // no such file
   expect_error({{"-cont_initial_state_noise", "0.01"}}, "-cont_initial_state_noise");  // no state to perturb
   expect_error({{"-cont_initial_state_noise", "0.5"}}, "-cont_initial_state_noise");   // a factor could reach 0
+  expect_error({{"-cont_speed_max", "-1"}}, "-cont_speed_max");
+  expect_error({{"-cont_initial_md_min_density", "0.2"}}, "-cont_initial_md_min_density");  // above the range
   expect_error({{"-cont_restitution_law", "bizon_thermal"}, {"-cont_hydrostatic_reconstruction", "true"}},
                "-cont_restitution_law");  // the hydrostatic faces assume the constant law
 }

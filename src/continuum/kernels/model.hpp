@@ -13,6 +13,10 @@
 //  * temperature floor T_floor, likewise, and a temperature ceiling T_max (clipping after each step,
 //    the removed energy counted): in the near-vacuum above the layer any energy flux gives an unbounded
 //    T = (E - n u^2/2)/(3n/2), the sound speed with it, and the step collapses;
+//  * speed ceiling u_max (off by default): after each step a cell faster than u_max is slowed to it,
+//    its internal energy kept (the cells and the fastest speed met are counted): ejecta of
+//    the near vacuum (n ~ 1e-8 - 1e-6 reaching |u| ~ 1e7 within a step or a few) otherwise collapse the
+//    advective step (docs/continuum.md "From the MD's state");
 //  * diffusivity cap D_max on the kinetic (1/G) parts of mu and kappa: mu_k <= n D_max and
 //    kappa_k <= (3/2) n D_max, i.e. their kinematic viscosity and thermal diffusivity are capped at
 //    D_max [sigma sqrt(g sigma)]. They are what diverges where n -> 0 (mu_k/n ~ sqrt(T)/n; the
@@ -56,6 +60,7 @@ struct ModelParams {
   double density_floor = 1e-9;              // n_floor [1/sigma^3]
   double temperature_floor = 1e-6;          // T_floor [m g sigma]
   double temperature_max = 0;               // T_max [m g sigma]: temperatures above are clipped; <= 0: no clip
+  double speed_max = 0;                     // u_max [sqrt(g sigma)]: faster cells slowed to it; <= 0: no clip
   double diffusivity_max = 0;               // D_max [sigma sqrt(g sigma)]; <= 0: no cap
   bool cooling = true;                      // collisional cooling gamma (off only in verification tests)
   // Work of gravity in the energy equation: `cell` (default), -g_eff (n u_z) of the cell, or `face`, -g_eff
