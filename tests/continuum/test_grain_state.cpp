@@ -181,10 +181,10 @@ TEST(GrainState, GrainsOutsideTheGridAreRefused) {
 
 TEST(GrainState, DetachedMassGoesIntoTheLayersTopCell) {
   // -cont_initial_md_min_density: a layer of 288 random grains below 3.5 sigma (24 per column) and one lone
-  // grain flying at 7.3 sigma. With the threshold each column's totals of n, n u and E are the same as
-  // without it (to rounding, 1e-12: sums moved, not made), no cell above a column's layer top holds more
-  // than the floor, every layer cell holds at least the threshold, and the lone grain's mass (1 x its
-  // lateral fractions) has come down into its columns' top cells; the same values on any split of the range.
+  // grain flying at 7.3 sigma. With the threshold each column's totals of n and n u are the same as
+  // without it (to rounding, 1e-12: sums moved, not made), E too but for the temperature floor, no cell above a
+  // column's layer top (its first cell below the threshold) holds more than the floor, and the lone grain's column held
+  // mass near 7.3 sigma before (so that mass has come down into the layer); the same values on any split of the range.
   continuum::GrainGrid g = grid();
   const core::Philox rng(9, core::Stream::pattern_test);
   std::vector<continuum::Grain> grains;

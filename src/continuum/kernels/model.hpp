@@ -11,8 +11,9 @@
 //  * density floor n_floor: closures and velocities use max(n, n_floor); after each step a cell below
 //    the floor is reset to it (the added mass is counted and reported);
 //  * temperature floor T_floor, likewise, and a temperature ceiling T_max (clipping after each step,
-//    the removed energy counted): in the near-vacuum above the layer any energy flux gives an unbounded
-//    T = (E - n u^2/2)/(3n/2), the sound speed with it, and the step collapses;
+//    the clipped cells counted; the energy it removes is not summed, positivity.hpp): in the near-vacuum above the
+//    layer any energy flux gives an unbounded T = (E - n u^2/2)/(3n/2), the sound speed with it, and the step
+//    collapses;
 //  * speed ceiling u_max (off by default): after each step a cell faster than u_max is slowed to it,
 //    its internal energy kept (the cells and the fastest speed met are counted): ejecta of
 //    the near vacuum (n ~ 1e-8 - 1e-6 reaching |u| ~ 1e7 within a step or a few) otherwise collapse the
