@@ -30,6 +30,12 @@ const core::ParamTable& options_table() {
         .real("nu_transport", 1.0, "1",
               "mu, lambda, kappa take G at min(nu, nu_transport) (dense-transport sensitivity study; 1: off)",
               Range::left_open(0.1, 1))
+        .real("contact_pressure", 0, "m g / sigma^2",
+              "contact pressure of the dense layer, p_c = P (nu - nu_s)^2 / (nu_c - nu)^5 above "
+              "-cont_contact_nu (Johnson-Jackson form; an elastic stress: it does not heat); 0: off",
+              Range::nonnegative(1e6))
+        .real("contact_nu", 0.5, "1", "-cont_contact_pressure: solid fraction nu_s where the contact pressure begins",
+              Range::left_open(0.3, 0.7405))
         .choice("restitution_law", "constant", {"constant", "bizon_thermal"},
                 "restitution in p and the cooling: constant (-restitution, the paper's model) or bizon_thermal (the "
                 "MD's law e(v) = 1 - (1 - e0) v^{3/4} below sqrt(g sigma) averaged over the collisions at each "
@@ -231,6 +237,15 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   m.closures.nu_max = c.real("cont_nu_max");
   m.closures.nu_transport = c.real("cont_nu_transport");
   m.closures.transport_scale = c.real("cont_transport_scale");
+  m.closures.contact_pressure = c.real("cont_contact_pressure");
+  m.closures.contact_nu = c.real("cont_contact_nu");
+  if (m.closures.contact_pressure > 0 && m.closures.contact_nu >= m.closures.nu_max)
+    throw core::Error("option -cont_contact_nu = " + c.text("cont_contact_nu") +
+                      " must be below -cont_nu_max = " + c.text("cont_nu_max"));
+  if (m.closures.contact_pressure > 0 && c.boolean("cont_hydrostatic_reconstruction"))
+    throw core::Error(
+        "option -cont_contact_pressure: not with -cont_hydrostatic_reconstruction (its face pressures leave the "
+        "contact pressure out)");
   m.spacing = {r.dx, r.dx, dz};
   m.walls = true;
   const auto tang = c.text("cont_bc_tangential") == "no_slip" ? TangentialBC::no_slip : TangentialBC::free_slip;

@@ -1,6 +1,7 @@
 #include "continuum/rhs.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -751,13 +752,35 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs,
   }
 }
 
+void add_contact_pressure(const Box& b, const double* u, const ModelParams& m, const Closures& cl, double* rhs) {
+  if (!cl.contact()) return;
+  const std::array<double, 3> id{0.5 / m.spacing[0], 0.5 / m.spacing[1], 0.5 / m.spacing[2]};
+  const auto pc = [&](std::size_t g) { return cl.contact_pressure(Closures::solid_fraction(u[ndof * g])); };
+  for (int k = b.start[2]; k < b.start[2] + b.size[2]; ++k)
+    for (int j = b.start[1]; j < b.start[1] + b.size[1]; ++j)
+      for (int i = b.start[0]; i < b.start[0] + b.size[0]; ++i) {
+        const std::size_t g = b.ghost_index(i, j, k);
+        const double* U = u + ndof * g;
+        double* R = rhs + ndof * b.owned_index(i, j, k);
+        const double in = 1.0 / std::max(U[0], m.density_floor);
+        for (int d = 0; d < 3; ++d) {
+          if (!b.active(d)) continue;
+          const std::size_t s = std::size_t(b.stride(d));
+          const double grad = (pc(g + s) - pc(g - s)) * id[d];
+          R[1 + d] -= grad;
+          R[4] -= U[1 + d] * in * grad;
+        }
+      }
+}
+
 void RhsKernel::evaluate(const Box& b, const double* u, double g_eff, double* rhs, bool lid) {
   if (m_variant == RhsVariant::reference) {
     m_reference.evaluate(b, u, g_eff, rhs, lid);
-    return;
+  } else {
+    primitives(b, u);
+    fluxes(b, u, g_eff, rhs, lid);
   }
-  primitives(b, u);
-  fluxes(b, u, g_eff, rhs, lid);
+  add_contact_pressure(b, u, m_model, m_closures, rhs);
 }
 
 }  // namespace continuum

@@ -44,6 +44,16 @@ enum class RhsVariant { reference, portable, avx2, avx512, best };
 const char* rhs_variant_name(RhsVariant v);
 bool rhs_variant_supported(RhsVariant v);
 
+// The contact pressure's force (ClosureParams::contact_pressure; nothing when it is off), added to the
+// owned block's rhs: -grad p_c in the momentum and its work on the mean flow, -u . grad p_c, in the
+// energy, so that the temperature does not see it (an elastic stress whose energy is stored in the
+// contacts, not in the grains' fluctuations). grad p_c is the central difference of the cells' p_c, i.e.
+// the difference of face values (p_L + p_R)/2: momentum is conserved on periodic directions; at a wall
+// the mirrored ghost makes the wall push with the first cell's p_c. Computed from the raw n of the
+// ghosted block (wall ghosts filled), after either kernel, so that they stay the same bits.
+void add_contact_pressure(const Box& box, const double* u_ghosted, const ModelParams& model, const Closures& cl,
+                          double* rhs_owned);
+
 class RhsKernel {
  public:
   explicit RhsKernel(const ModelParams& model, RhsVariant variant = RhsVariant::best);

@@ -77,7 +77,7 @@ template <bool Law>
       const Primitive w = to_primitive(U, m);
       Coefficients k = cl.evaluate_with_sound_speed_as<Law>(w.n, w.T);
       cap_diffusivities(k, w.n, m);
-      const double cs = std::sqrt(k.c2);
+      const double cs = std::sqrt(k.c2 + cl.contact_c2(w.n));
       pa[t] = (std::fabs(w.ux) + cs) * inv0 + (std::fabs(w.uy) + cs) * inv1 + (std::fabs(w.uz) + cs) * inv2d;
       const double in = 1.0 / w.n;
       pv[t] = 2.0 * ((4.0 / 3.0) * k.mu + k.lambda) * in * inv2;

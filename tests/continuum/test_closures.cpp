@@ -151,6 +151,43 @@ TEST(Closures, TangentContinuationBeyondNuMax) {
   EXPECT_TRUE(std::isfinite(c.sound_speed(6 * 0.9 / pi, 1.0)));
 }
 
+// The contact pressure (-cont_contact_pressure): p_c = P (nu - nu_s)^2 / (nu_c - nu)^5, computed here
+// from the formula (P = 1e-4, nu_s = 0.5: at nu = 0.6, 1e-4 * 0.01 / 0.04^5 = 9.765625), zero at and
+// below nu_s, its slope against a central difference (h = 1e-7: relative truncation ~1e-9, bound
+// 1e-6), continued along its tangent beyond nu_max; d p_c / d n (contact_c2, the time step's part)
+// and nothing else of the closures changes.
+TEST(Closures, ContactPressure) {
+  ClosureParams p;
+  p.contact_pressure = 1e-4;
+  p.contact_nu = 0.5;
+  p.nu_max = 0.63;
+  const Closures c(p), off{ClosureParams{}};
+  EXPECT_NEAR(c.contact_pressure(0.6), 9.765625, 1e-12);
+  for (double nu : {0.52, 0.55, 0.6, 0.62})
+    EXPECT_NEAR(c.contact_pressure(nu), 1e-4 * std::pow(nu - 0.5, 2) / std::pow(0.64 - nu, 5),
+                1e-13 * c.contact_pressure(nu));
+  EXPECT_EQ(c.contact_pressure(0.5), 0.0);
+  EXPECT_EQ(c.contact_pressure(0.3), 0.0);
+  EXPECT_EQ(c.contact_slope(0.45), 0.0);
+  EXPECT_EQ(off.contact_pressure(0.7), 0.0);
+  for (double nu : {0.51, 0.58, 0.62}) {
+    const double h = 1e-7, fd = (c.contact_pressure(nu + h) - c.contact_pressure(nu - h)) / (2 * h);
+    EXPECT_NEAR(c.contact_slope(nu), fd, 1e-6 * fd) << nu;
+  }
+  const double eps = 1e-10;
+  EXPECT_NEAR(c.contact_pressure(0.63 + eps), c.contact_pressure(0.63 - eps), 3 * eps * c.contact_slope(0.63));
+  EXPECT_NEAR(c.contact_slope(0.63 + eps), c.contact_slope(0.63 - eps), 1e-6 * c.contact_slope(0.63));
+  EXPECT_NEAR(c.contact_pressure(0.66), c.contact_pressure(0.63) + 0.03 * c.contact_slope(0.63),
+              1e-12 * c.contact_pressure(0.66));
+  EXPECT_EQ(c.contact_slope(0.7), c.contact_slope(0.64));
+  const double n = 6 * 0.6 / pi, T = 0.3;
+  EXPECT_NEAR(c.contact_c2(n), (pi / 6) * c.contact_slope(0.6), 1e-12 * c.contact_c2(n));  // nu(n) to rounding
+  EXPECT_EQ(off.contact_c2(n), 0.0);
+  // The kinetic-collisional pressure and its sound speed (the upwind fluxes' wave speed) are not changed.
+  EXPECT_EQ(c.pressure(n, T), off.pressure(n, T));
+  EXPECT_EQ(c.sound_speed2(n, T), off.sound_speed2(n, T));
+}
+
 // The dense-transport study option: mu, lambda, kappa take G at min(nu, nu_transport); the pressure,
 // cooling and sound speed keep the full G; below nu_transport nothing changes.
 TEST(Closures, TransportClippedAtNuTransport) {

@@ -236,3 +236,49 @@ TEST(Hydrostatic, WellBalancedFacesKeepTheColumnAtRest) {
     err_prev = err;
   }
 }
+
+// The contact pressure (-cont_contact_pressure, docs/continuum.md "Contact pressure") carries a cold
+// layer: an inelastic column (e = 0.7, mass 3 per unit area, from a uniform slab at T = 1, muscl_z)
+// cools onto the plate, where the kinetic pressure n T Z nearly vanishes with T. With p_c = 1e-4 (nu -
+// 0.5)^2 / (0.64 - nu)^5 it settles (by t ~ 20; t = 200 here) at the solid fraction where p_c carries
+// the weight: summed over the column, the central contact force with the mirrored wall ghost is exactly
+// the first cell's p_c (the sum of (p_{k+1} - p_{k-1}) / 2 telescopes to -p_0), so p_c(first cell) plus
+// what the wall face carries must be the weight, 3 g. The wall face carries the kinetic pressure and,
+// because muscl_z is not well balanced (a steady spurious current, "Hydrostatic layers": here |u_z|
+// ~3e-3 in the first cell and 0.15 in the free surface's skin), a Rusanov and a viscous term of the
+// first cell's velocity: measured p_c + p_kin = 2.956 (1.5 % short), bound 3 %. No cell goes past
+// nu_c (measured largest nu 0.591). Without it the same column compacts past close packing (g0 on its
+// tangent beyond nu_max: as T -> 0 only nu can grow; measured nu 0.96 at t = 40, and a solid fraction
+// above 1, a rejected step, by t ~ 46).
+TEST(Hydrostatic, ContactPressureCarriesASettledColdLayer) {
+  const double L = 16, dz = 0.25, mass = 3.0;
+  double nu_top[2] = {0, 0};
+  for (int on : {1, 0}) {
+    auto s = column(dz, L, continuum::FluxScheme::muscl_z, false);
+    s.model.closures.restitution = 0.7;
+    s.model.closures.contact_pressure = on ? 1e-4 : 0.0;
+    continuum::Solver solver(PETSC_COMM_SELF, s);
+    set_field(solver, [&](double, double, double z) { return Prim{z < mass ? 1.0 : 1e-9, 0, 0, 0, 1.0}; });
+    const double t_end = on ? 200.0 : 40.0;
+    while (solver.time() < t_end) solver.step(t_end, Limit::cycle_end);
+    double weight = 0, nu0 = 0, p_kin0 = 0, max_speed = 0, Tmax = 0;
+    const continuum::Closures& cl = solver.kernel().closures();
+    for_owned(solver, [&](int, int, int k, const double* U) {
+      const double n = U[0], uz = U[3] / n, T = (2.0 / 3.0) * (U[4] / n - 0.5 * uz * uz);
+      weight += n * dz;
+      nu_top[on] = std::max(nu_top[on], continuum::Closures::solid_fraction(n));
+      if (n > 1e-3) max_speed = std::max(max_speed, std::fabs(uz)), Tmax = std::max(Tmax, T);
+      if (k == 0) nu0 = continuum::Closures::solid_fraction(n), p_kin0 = cl.pressure(n, T);
+    });
+    const double pc0 = cl.contact_pressure(nu0);
+    std::printf(
+        "contact pressure %s: largest nu %.4f, first cell nu %.4f, p_c %.5f + p_kin %.2e against the weight "
+        "%.5f; |u_z| max %.2e, T max %.2e\n",
+        on ? "on " : "off", nu_top[on], nu0, pc0, p_kin0, weight, max_speed, Tmax);
+    if (on) {
+      EXPECT_NEAR(pc0 + p_kin0, weight, 0.03 * weight);
+      EXPECT_LT(nu_top[on], 0.64);
+    }
+  }
+  EXPECT_GT(nu_top[0], 0.64);
+}

@@ -124,6 +124,12 @@ TEST(Kernel, FastVariantsEqualReferenceBitForBit) {
     s.model.lateral_dissipation = 0;
     vs.push_back({"thermal plate", s});
   }
+  {
+    auto s = base({7, 5, 24}, true);  // the contact pressure (added after either kernel)
+    s.model.flux = FluxScheme::muscl_z;
+    s.model.closures.contact_pressure = 1e-4;
+    vs.push_back({"contact pressure", s});
+  }
   for (double eps4 : {1.0 / 32.0, 0.0}) {
     auto s = base({7, 5, 24}, true);  // muscl_z with the sensor-switched lateral second difference
     s.model.flux = FluxScheme::muscl_z;
@@ -214,6 +220,50 @@ TEST(Kernel, ThermalRestitutionLawChangesTheRhs) {
   std::size_t differ = 0;
   for (std::size_t i = 0; i < r[0].size(); ++i) differ += r[0][i] != r[1][i];
   EXPECT_GT(differ, r[0].size() / 2);
+}
+
+// The contact pressure's force (rhs.hpp, add_contact_pressure) on the rough state: the difference it
+// makes to the RHS (on minus off, the reference kernel and the fast one alike) is a pure momentum
+// exchange between cells, summing to zero over a periodic box (round-off of 840 terms: bound 1e-14 of
+// the sum of their magnitudes), and, cell by cell, its energy part is the work u . d(n u)/dt of its
+// momentum part (u with the floored n), so the temperature's rate is untouched (to 1e-12 relative of
+// the largest energy change); it acts where nu > nu_s only, in
+// the dense cells.
+TEST(Kernel, ContactPressureExchangesMomentumAndLeavesTheTemperatureAlone) {
+  for (auto var : {RhsVariant::reference, RhsVariant::best}) {
+    auto s = base({7, 5, 24}, false);
+    s.model.flux = FluxScheme::central;
+    std::vector<double> r[2], state;
+    for (int on = 0; on < 2; ++on) {
+      s.model.closures.contact_pressure = on ? 1e-4 : 0.0;
+      continuum::Solver solver(PETSC_COMM_SELF, s);
+      rough_state(solver, 5);
+      solver.kernel().set_variant(var);
+      r[on] = rhs_of(solver, 0.3);
+      if (on) for_owned(solver, [&](int, int, int, const double* U) { state.insert(state.end(), U, U + ndof); });
+    }
+    double sum[3] = {0, 0, 0}, size[3] = {0, 0, 0}, worst = 0, scale = 0;
+    std::size_t acted = 0, dense = 0;
+    for (std::size_t c = 0; c * ndof < state.size(); ++c) {
+      const double* U = &state[ndof * c];
+      double d[ndof];
+      for (int q = 0; q < ndof; ++q) d[q] = r[1][ndof * c + q] - r[0][ndof * c + q];
+      for (int q = 0; q < 3; ++q) sum[q] += d[1 + q], size[q] += std::fabs(d[1 + q]);
+      const double work = (U[1] * d[1] + U[2] * d[2] + U[3] * d[3]) / std::max(U[0], s.model.density_floor);
+      worst = std::max(worst, std::fabs(d[4] - work));
+      scale = std::max(scale, std::fabs(d[4]));
+      acted += d[1] != 0 || d[2] != 0 || d[3] != 0;
+      dense += continuum::Closures::solid_fraction(U[0]) > 0.5;
+    }
+    std::printf(
+        "%s: sum of the momentum change %.2e %.2e %.2e; |dE - u.dm| %.2e of %.2e; %zu cells acted on, %zu dense\n",
+        continuum::rhs_variant_name(var), sum[0], sum[1], sum[2], worst, scale, acted, dense);
+    for (int q = 0; q < 3; ++q) EXPECT_LE(std::fabs(sum[q]), 1e-14 * size[q]) << q;
+    EXPECT_LE(worst, 1e-12 * scale);
+    EXPECT_GT(scale, 1.0);
+    EXPECT_GE(acted, dense);  // every dense cell and its neighbours see a gradient
+    EXPECT_GT(dense, 10u);
+  }
 }
 
 // The active height (solver.hpp): under a lid at plane L the RHS of the planes below it is, bit for bit,

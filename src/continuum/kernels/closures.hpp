@@ -88,6 +88,16 @@ struct ClosureParams {
   // physics.md's [OPEN] question whether the transport coefficients carry (1+e)-dependent factors
   // (docs/continuum.md "Onset"). 1: the elastic Enskog values (multiplying by 1 changes no bit).
   double transport_scale = 1.0;
+  // Contact pressure of the enduring contacts in the dense layer (-cont_contact_pressure; an extension,
+  // off by default): p_c = P_c (nu - nu_s)^2 / (nu_c - nu)^5 above nu_s, the frictional-normal-stress
+  // form of Johnson & Jackson (J. Fluid Mech. 176, 67 (1987)) with their exponents, continued along its
+  // tangent beyond nu_max like g0. It depends on nu only (a barotropic, elastic stress), so it is added
+  // to the momentum equation with its work on the mean flow in the energy equation, not in the
+  // temperature (rhs.hpp, add_contact_pressure): it carries the weight of a layer whose kinetic
+  // pressure n T Z vanishes as T -> 0, where otherwise only nu can grow (docs/continuum.md "Contact
+  // pressure"). P_c = 0: off (no bit changes).
+  double contact_pressure = 0.0;  // P_c [m g / sigma^2]
+  double contact_nu = 0.5;        // nu_s, where the contacts begin to carry load
 };
 
 // Everything the RHS needs at one state (n, T), sharing sqrt(T), g0 and G.
@@ -120,6 +130,7 @@ class Closures {
     const double d = p.nu_c - p.nu_max;
     m_dg0_max =
         p.nu_max < p.nu_f ? (2.5 - p.nu_max) / std::pow(1.0 - p.nu_max, 4) : m_g0_f * (p.nu_c - p.nu_f) / (d * d);
+    m_pc_max = contact_pole(p.nu_max, m_dpc_max);
     m_G_transport = G(p.nu_transport);
     m_iG_transport = 1.0 / m_G_transport;
     if (p.law == RestitutionLaw::bizon_thermal) {
@@ -160,6 +171,24 @@ class Closures {
     return nu > m_p.nu_max ? m_dg0_max : g;
   }
   double G(double nu) const { return nu * g0(nu); }
+  // The contact pressure p_c(nu) and its slope d p_c / d nu (0 below nu_s and when P_c = 0). Branch-free
+  // like g0 (the primitives loops stay vectorised).
+  double contact_pressure(double nu) const {
+    double dp;
+    const double p = contact_pole(std::min(nu, m_p.nu_max), dp);
+    return nu > m_p.nu_max ? m_pc_max + m_dpc_max * (nu - m_p.nu_max) : p;
+  }
+  double contact_slope(double nu) const {
+    double dp;
+    contact_pole(std::min(nu, m_p.nu_max), dp);
+    return nu > m_p.nu_max ? m_dpc_max : dp;
+  }
+  bool contact() const { return m_p.contact_pressure > 0; }
+  // The contact pressure's part of the sound speed squared, d p_c / d n = (pi/6) d p_c / d nu: in the
+  // advective step limit (time_step.cpp), not in the upwind fluxes' wave speed, where it would multiply
+  // the non-well-balanced muscl_z's spurious current in a layer at rest (docs/continuum.md "Contact
+  // pressure"); the central contact force is stable under the SSP schemes' step with it.
+  double contact_c2(double n) const { return (pi / 6.0) * contact_slope(solid_fraction(n)); }
   // G of the transport coefficients: at min(nu, nu_transport) (the dense-transport sensitivity study;
   // off by default).
   double G_transport(double nu) const { return G(std::min(nu, m_p.nu_transport)); }
@@ -296,6 +325,15 @@ class Closures {
     c.mu_kinetic *= s;
     c.kappa_kinetic *= s;
   }
+  // P_c x^2 / d^5 and its slope P_c (2 x / d^5 + 5 x^2 / d^6), x = max(nu - nu_s, 0), d = nu_c - nu
+  // (nu <= nu_max < nu_c: d > 0); one division.
+  double contact_pole(double nu, double& slope) const {
+    const double x = std::max(nu - m_p.contact_nu, 0.0), d = m_p.nu_c - nu;
+    const double d2 = d * d, id5 = 1.0 / (d2 * d2 * d), id = d2 * d2 * id5;
+    const double p = m_p.contact_pressure * x * x * id5;
+    slope = m_p.contact_pressure * x * id5 * (2.0 + 5.0 * x * id);
+    return p;
+  }
   double g0_torquato(double nu) const {
     if (nu < m_p.nu_f) {
       const double a = 1.0 - nu;
@@ -309,6 +347,7 @@ class Closures {
   double m_torquato = 0;  // g0_f (nu_c - nu_f): Torquato's numerator
   double m_g0_max = 0;    // g0 and its slope at nu_max (the tangent continuation)
   double m_dg0_max = 0;
+  double m_pc_max = 0, m_dpc_max = 0;                         // p_c and its slope at nu_max
   double m_G_transport = 0, m_iG_transport = 0;               // G(nu_transport) and its inverse
   double m_zfac = 0;                                          // 2 (1 + e)
   double m_cool = 0;                                          // (12/sqrt(pi)) (1 - e^2)
