@@ -622,6 +622,33 @@ TEST(Floors, SpeedCeilingSlowsAFastCellAndKeepsItsInternalEnergy) {
   EXPECT_TRUE(std::equal(u + continuum::ndof, u + 2 * continuum::ndof, before + continuum::ndof));
 }
 
+TEST(Floors, TemperatureCeilingClipsACellWithoutSummingWhatItRemoves) {
+  // -cont_temperature_max (positivity.hpp): a cell at T = 80 (n = 1e-6, moving at |u| = 3) is clipped to
+  // T_max = 50 with its velocity kept and counted in temperature_cells; the energy it loses is not summed
+  // into energy_added (the floor_energy of the summary): near-vacuum ejecta reach energies beyond the exact
+  // sums' range. A cell at T = 40 beside it is untouched. Round-off: bound 1e-12 relative.
+  continuum::Box b;
+  b.global = b.size = b.ghost_size = {1, 1, 2};
+  continuum::ModelParams m;
+  m.temperature_max = 50;
+  const double n = 1e-6;
+  auto cell = [&](double T, double* U) {
+    U[0] = n, U[1] = n * 3.0, U[2] = 0.0, U[3] = 0.0;
+    U[4] = n * (0.5 * 9.0 + 1.5 * T);
+  };
+  double u[2 * continuum::ndof], before[2 * continuum::ndof];
+  cell(80.0, u);
+  cell(40.0, u + continuum::ndof);
+  std::copy(u, u + 2 * continuum::ndof, before);
+  const continuum::FloorReport r = continuum::enforce_floors(b, m, u);
+  EXPECT_EQ(r.temperature_cells, 1);
+  EXPECT_EQ(r.density_cells, 0);
+  EXPECT_EQ(r.energy_added.value(), 0.0);
+  EXPECT_EQ(u[1], before[1]);
+  EXPECT_NEAR((u[4] / n - 4.5) / 1.5, 50.0, 1e-12 * 50.0);
+  EXPECT_TRUE(std::equal(u + continuum::ndof, u + 2 * continuum::ndof, before + continuum::ndof));
+}
+
 TEST(Floors, ARunawayCellsTermIsCountedNotSummed) {
   // A cell below the density floor holding E = 1e20 (a near-vacuum ejecta cell of an MD start): it is reset
   // as any other, its mass deficit summed, its energy term (-1e20, beyond the exact sums' range of 2^46)
