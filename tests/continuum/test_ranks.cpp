@@ -104,6 +104,20 @@ TEST(Ranks, WellBalancedFacesAreRankIndependent) {
   }
 }
 
+// The contact pressure's force reads one cell on either side in every direction and the mirrored wall
+// ghosts: a column split in z and the 3-D grid, with nu_s = 0.4 so that it acts in layer_state's bottom
+// (nu up to ~0.48).
+TEST(Ranks, ContactPressureIsRankIndependent) {
+  for (bool column : {true, false}) {
+    auto s = column ? box_settings({1, 1, 40}, {1, 1, 0.5}, true) : box_settings({6, 4, 24}, {2, 2, 0.5}, true);
+    s.model.flux = continuum::FluxScheme::muscl_z;
+    s.model.closures.contact_pressure = 1e-3;
+    s.model.closures.contact_nu = 0.4;
+    s.scheme = continuum::Scheme::ssp3;
+    compare_world_and_self(s, 30);
+  }
+}
+
 // The active height (solver.hpp): the lid's plane inside rank 0's planes, one below the ranks' boundary,
 // on it and one above it (the column of 40 planes splits 20 + 20; the layer's highest plane denser than
 // 1e-5 starts at 11, the lid margin planes above the next), and the 3-D grid. The planes near the lid
