@@ -54,6 +54,15 @@ with tempfile.TemporaryDirectory() as root:
     with open(out) as f:
         lines = f.read().splitlines()
     ok &= lines[0] == "# synthetic" and len(lines) == 5
+    # The contact pressure is read from the run's configuration (0 and nu_s 0.5 when the file has none) and
+    # separates groups: the same Gamma and wavelength with P_c = 1e-4 is another curve.
+    d = os.path.join(root, "contact")
+    write_run(d, 42.0, 2, 2.2, 0.3, attrs={"cont_contact_pressure": 1e-4, "cont_contact_nu": 0.55})
+    rc = tool.rate_of(os.path.join(d, "results.h5"))
+    good = rc["contact_pressure"] == 1e-4 and rc["contact_nu"] == 0.55 and rows["c"]["contact_pressure"] == 0.0
+    good &= tool.group(rc) != tool.group(rows["c"])
+    print("contact pressure column", "ok" if good else "WRONG")
+    ok &= good
     # A run without a seeded mode is refused.
     d = os.path.join(root, "random")
     write_run(d, 42.0, 2, 2.2, 0.1)
