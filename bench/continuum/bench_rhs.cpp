@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
     // -lateral_shock K2: muscl_z's sensor-switched lateral second difference (default: the model's).
     PetscReal k2 = continuum::ModelParams{}.lateral_shock;
     PetscOptionsGetReal(nullptr, nullptr, "-lateral_shock", &k2, nullptr);
+    PetscReal contact = 0;  // -contact P_c: -cont_contact_pressure (the layer's bottom reaches nu ~0.55)
+    PetscOptionsGetReal(nullptr, nullptr, "-contact", &contact, nullptr);
     PetscBool hydrostatic = PETSC_FALSE;  // -hydrostatic 1: -cont_hydrostatic_reconstruction
     PetscOptionsGetBool(nullptr, nullptr, "-hydrostatic", &hydrostatic, nullptr);
     // -flux NAME / -variant NAME: time only that scheme / kernel variant (profiling).
@@ -116,6 +118,7 @@ int main(int argc, char** argv) {
       st.model.diffusivity_max = 3;
       st.model.lateral_shock = k2;
       st.model.hydrostatic_reconstruction = hydrostatic == PETSC_TRUE;
+      st.model.closures.contact_pressure = contact;
       st.gravity = 1.0;
       continuum::Solver solver(comm, st);
       layer(solver);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 #include "continuum/kernels/flux.hpp"
 
@@ -755,7 +756,11 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs,
 void add_contact_pressure(const Box& b, const double* u, const ModelParams& m, const Closures& cl, double* rhs) {
   if (!cl.contact()) return;
   const std::array<double, 3> id{0.5 / m.spacing[0], 0.5 / m.spacing[1], 0.5 / m.spacing[2]};
-  const auto pc = [&](std::size_t g) { return cl.contact_pressure(Closures::solid_fraction(u[ndof * g])); };
+  // p_c of every ghosted cell once (one division each), then the owned cells' central differences.
+  thread_local std::vector<double> pcs;
+  pcs.resize(b.ghost_cells());
+  for (std::size_t g = 0; g < pcs.size(); ++g) pcs[g] = cl.contact_pressure(Closures::solid_fraction(u[ndof * g]));
+  const auto pc = [&](std::size_t g) { return pcs[g]; };
   for (int k = b.start[2]; k < b.start[2] + b.size[2]; ++k)
     for (int j = b.start[1]; j < b.start[1] + b.size[1]; ++j)
       for (int i = b.start[0]; i < b.start[0] + b.size[0]; ++i) {
