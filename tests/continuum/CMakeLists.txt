@@ -83,6 +83,17 @@ if(SHAKER_VALIDATION)
                            ENVIRONMENT "${SHAKER_MPI_ENV}")
     endforeach()
   endforeach()
+  # The same nine columns with the contact pressure (-cont_contact_pressure 1e-6, the value that matches MD's
+  # uniform layer; docs/continuum.md "Contact pressure").
+  foreach(g 1.7 2.2 3.0)
+    foreach(f 0.25 0.4174 0.6)
+      add_test(NAME continuum.hard.contact.column.gamma${g}.fstar${f}
+               COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hard_case.py $<TARGET_FILE:shaker-continuum>
+                       hard-contact-column-${g}-${f} ${g} ${f} 500 -cont_contact_pressure 1e-6)
+      set_tests_properties(continuum.hard.contact.column.gamma${g}.fstar${f} PROPERTIES LABELS validation
+                           TIMEOUT 7200 ENVIRONMENT "${SHAKER_MPI_ENV}")
+    endforeach()
+  endforeach()
   add_test(NAME continuum.hard.3d.gamma3.0
            COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hard_case.py $<TARGET_FILE:shaker-continuum>
                    hard-3d-3.0 3.0 0.4174 500 -lx 12 -ly 12 -cont_lateral resolved -cont_height 40)
