@@ -36,6 +36,9 @@ const core::ParamTable& options_table() {
               Range::nonnegative(1e6))
         .real("contact_nu", 0.5, "1", "-cont_contact_pressure: solid fraction nu_s where the contact pressure begins",
               Range::left_open(0.3, 0.7405))
+        .boolean("contact_upwind", false,
+                 "-cont_contact_pressure: its sound speed also in the upwind fluxes' wave speed (more dissipation in "
+                 "the dense layer; a diagnostic)")
         .choice("restitution_law", "constant", {"constant", "bizon_thermal"},
                 "restitution in p and the cooling: constant (-restitution, the paper's model) or bizon_thermal (the "
                 "MD's law e(v) = 1 - (1 - e0) v^{3/4} below sqrt(g sigma) averaged over the collisions at each "
@@ -239,9 +242,12 @@ RunSettings RunSettings::from_config(const core::Config& c, const core::Scene& s
   m.closures.transport_scale = c.real("cont_transport_scale");
   m.closures.contact_pressure = c.real("cont_contact_pressure");
   m.closures.contact_nu = c.real("cont_contact_nu");
+  m.closures.contact_upwind = c.boolean("cont_contact_upwind");
   if (m.closures.contact_pressure > 0 && m.closures.contact_nu >= m.closures.nu_max)
     throw core::Error("option -cont_contact_nu = " + c.text("cont_contact_nu") +
                       " must be below -cont_nu_max = " + c.text("cont_nu_max"));
+  if (m.closures.contact_upwind && !(m.closures.contact_pressure > 0))
+    throw core::Error("option -cont_contact_upwind needs -cont_contact_pressure > 0");
   if (m.closures.contact_pressure > 0 && c.boolean("cont_hydrostatic_reconstruction"))
     throw core::Error(
         "option -cont_contact_pressure: not with -cont_hydrostatic_reconstruction (its face pressures leave the "

@@ -627,6 +627,12 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs,
                       &m_model,
                       &m_closures};
     prim(pa, 0, std::ptrdiff_t(hi - win_hi) * plane);
+    if (need_c && m_closures.params().contact_upwind) {  // as the reference: c = sqrt(c^2 + d p_c / d n)
+      const std::ptrdiff_t len = std::ptrdiff_t(hi - win_hi) * plane;
+      double* __restrict cs = at(kC);
+      const double* __restrict nn = at(kN);
+      for (std::ptrdiff_t t = 0; t < len; ++t) cs[t] = std::sqrt(cs[t] * cs[t] + m_closures.contact_c2(nn[t]));
+    }
     win_hi = hi;
   };
   for (int d = 0; d < 3; ++d)

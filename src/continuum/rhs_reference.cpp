@@ -42,6 +42,8 @@ void ReferenceRhsKernel::primitives(const Box& box, const double* u) {
     m_kap[c] = k.kappa;
     m_gam[c] = k.gamma;
     if (need_c) m_c[c] = std::sqrt(k.c2);
+    // -cont_contact_upwind: the contact pressure's sound speed in the wave speed, c = sqrt(c^2 + d p_c / d n).
+    if (need_c && m_closures.params().contact_upwind) m_c[c] = std::sqrt(m_c[c] * m_c[c] + m_closures.contact_c2(w.n));
   }
 }
 

@@ -129,6 +129,8 @@ TEST(Kernel, FastVariantsEqualReferenceBitForBit) {
     s.model.flux = FluxScheme::muscl_z;
     s.model.closures.contact_pressure = 1e-4;
     vs.push_back({"contact pressure", s});
+    s.model.closures.contact_upwind = true;  // its sound speed in the faces' wave speed too
+    vs.push_back({"contact pressure upwind", s});
   }
   for (double eps4 : {1.0 / 32.0, 0.0}) {
     auto s = base({7, 5, 24}, true);  // muscl_z with the sensor-switched lateral second difference
@@ -263,6 +265,31 @@ TEST(Kernel, ContactPressureExchangesMomentumAndLeavesTheTemperatureAlone) {
     EXPECT_GT(scale, 1.0);
     EXPECT_GE(acted, dense);  // every dense cell and its neighbours see a gradient
     EXPECT_GT(dense, 10u);
+  }
+}
+
+// -cont_contact_upwind puts the contact pressure's sound speed into the upwind faces' wave speed: the RHS
+// of the rough state's dense cells changes (the bit-for-bit comparison above would pass if every kernel
+// ignored it alike); the central flux, which has no wave speed, is unchanged.
+TEST(Kernel, ContactUpwindChangesTheUpwindFluxesOnly) {
+  for (auto flux : {FluxScheme::muscl_z, FluxScheme::central}) {
+    auto s = base({7, 5, 24}, true);
+    s.model.flux = flux;
+    s.model.closures.contact_pressure = 1e-4;
+    std::vector<double> r[2];
+    for (int up = 0; up < 2; ++up) {
+      s.model.closures.contact_upwind = up == 1;
+      continuum::Solver solver(PETSC_COMM_SELF, s);
+      rough_state(solver, 11);
+      r[up] = rhs_of(solver, 0.3);
+    }
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < r[0].size(); ++i) differ += r[0][i] != r[1][i];
+    if (flux == FluxScheme::central) {
+      EXPECT_EQ(differ, 0u);
+    } else {
+      EXPECT_GT(differ, 100u);
+    }
   }
 }
 

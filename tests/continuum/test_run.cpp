@@ -298,6 +298,7 @@ TEST(Run, BadOptionsAreRejectedBeforeAnythingIsWritten) {
   expect_error({{"-cont_speed_max", "-1"}}, "-cont_speed_max");
   expect_error({{"-cont_initial_md_min_density", "0.2"}}, "-cont_initial_md_min_density");  // above the range
   expect_error({{"-cont_contact_pressure", "-1e-4"}}, "-cont_contact_pressure");
+  expect_error({{"-cont_contact_upwind", "true"}}, "-cont_contact_upwind");  // no contact pressure
   expect_error({{"-cont_contact_pressure", "1e-4"}, {"-cont_contact_nu", "0.635"}}, "-cont_contact_nu");  // >= nu_max
   expect_error({{"-cont_contact_pressure", "1e-4"}, {"-cont_hydrostatic_reconstruction", "true"}},
                "-cont_contact_pressure");  // its face pressures leave p_c out

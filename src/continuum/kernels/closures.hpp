@@ -98,6 +98,10 @@ struct ClosureParams {
   // pressure"). P_c = 0: off (no bit changes).
   double contact_pressure = 0.0;  // P_c [m g / sigma^2]
   double contact_nu = 0.5;        // nu_s, where the contacts begin to carry load
+  // Its sound speed also in the upwind fluxes' wave speed (-cont_contact_upwind; off by default: it
+  // multiplies muscl_z's spurious current at rest, docs/continuum.md "Contact pressure"): the RHS kernels
+  // take c = sqrt(c^2 + contact_c2(n)) for their faces.
+  bool contact_upwind = false;
 };
 
 // Everything the RHS needs at one state (n, T), sharing sqrt(T), g0 and G.
