@@ -90,7 +90,8 @@ struct ClosureParams {
   double transport_scale = 1.0;
   // Contact pressure of the enduring contacts in the dense layer (-cont_contact_pressure; an extension,
   // off by default): p_c = P_c (nu - nu_s)^2 / (nu_c - nu)^5 above nu_s, the frictional-normal-stress
-  // form of Johnson & Jackson (J. Fluid Mech. 176, 67 (1987)) with their exponents, continued along its
+  // form of Johnson & Jackson (J. Fluid Mech. 176, 67 (1987)) with the exponents 2 and 5 it is commonly
+  // used with (fixed: integer powers keep the loops vectorised), continued along its
   // tangent beyond nu_max like g0. It depends on nu only (a barotropic, elastic stress), so it is added
   // to the momentum equation with its work on the mean flow in the energy equation, not in the
   // temperature (rhs.hpp, add_contact_pressure): it carries the weight of a layer whose kinetic
@@ -189,9 +190,10 @@ class Closures {
   }
   bool contact() const { return m_p.contact_pressure > 0; }
   // The contact pressure's part of the sound speed squared, d p_c / d n = (pi/6) d p_c / d nu: in the
-  // advective step limit (time_step.cpp), not in the upwind fluxes' wave speed, where it would multiply
-  // the non-well-balanced muscl_z's spurious current in a layer at rest (docs/continuum.md "Contact
-  // pressure"); the central contact force is stable under the SSP schemes' step with it.
+  // advective step limit (time_step.cpp), and in the upwind fluxes' wave speed only with
+  // -cont_contact_upwind (there it multiplies the non-well-balanced muscl_z's spurious current in a layer
+  // at rest, docs/continuum.md "Contact pressure"); the central contact force is stable under the SSP
+  // schemes' step without it.
   double contact_c2(double n) const { return (pi / 6.0) * contact_slope(solid_fraction(n)); }
   // G of the transport coefficients: at min(nu, nu_transport) (the dense-transport sensitivity study;
   // off by default).
