@@ -759,11 +759,11 @@ void RhsKernel::fluxes(const Box& b, const double* u, double g_eff, double* rhs,
   }
 }
 
-void add_contact_pressure(const Box& b, const double* u, const ModelParams& m, const Closures& cl, double* rhs) {
+void add_contact_pressure(const Box& b, const double* u, const ModelParams& m, const Closures& cl, double* rhs,
+                          std::vector<double>& pcs) {
   if (!cl.contact()) return;
   const std::array<double, 3> id{0.5 / m.spacing[0], 0.5 / m.spacing[1], 0.5 / m.spacing[2]};
   // p_c of every ghosted cell once (one division each), then the owned cells' central differences.
-  thread_local std::vector<double> pcs;
   pcs.resize(b.ghost_cells());
   for (std::size_t g = 0; g < pcs.size(); ++g) pcs[g] = cl.contact_pressure(Closures::solid_fraction(u[ndof * g]));
   const auto pc = [&](std::size_t g) { return pcs[g]; };
@@ -791,7 +791,7 @@ void RhsKernel::evaluate(const Box& b, const double* u, double g_eff, double* rh
     primitives(b, u);
     fluxes(b, u, g_eff, rhs, lid);
   }
-  add_contact_pressure(b, u, m_model, m_closures, rhs);
+  add_contact_pressure(b, u, m_model, m_closures, rhs, m_contact);
 }
 
 }  // namespace continuum

@@ -50,9 +50,10 @@ bool rhs_variant_supported(RhsVariant v);
 // contacts, not in the grains' fluctuations). grad p_c is the central difference of the cells' p_c, i.e.
 // the difference of face values (p_L + p_R)/2: momentum is conserved on periodic directions; at a wall
 // the mirrored ghost makes the wall push with the first cell's p_c. Computed from the raw n of the
-// ghosted block (wall ghosts filled), after either kernel, so that they stay the same bits.
+// ghosted block (wall ghosts filled), after either kernel, so that they stay the same bits. `scratch` holds
+// the ghosted cells' p_c.
 void add_contact_pressure(const Box& box, const double* u_ghosted, const ModelParams& model, const Closures& cl,
-                          double* rhs_owned);
+                          double* rhs_owned, std::vector<double>& scratch);
 
 class RhsKernel {
  public:
@@ -88,6 +89,7 @@ class RhsKernel {
   // upper cell minus the slab's first ghosted index; z holds one plane more (the slab's top faces).
   std::vector<double> m_flux[3][ndof];
   std::vector<double> m_sum[ndof];  // -div F + S of one slab, same indexing (then interleaved out)
+  std::vector<double> m_contact;    // the ghosted cells' contact pressure (add_contact_pressure)
 };
 
 }  // namespace continuum

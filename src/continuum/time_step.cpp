@@ -49,7 +49,9 @@ struct RateArgs {
   double inv[3], inv2;
 };
 
-template <bool Law>
+// Contact: the contact pressure's sound speed in the advective limit (an instance of its own, so that the
+// default path does not evaluate it).
+template <bool Law, bool Contact>
 [[gnu::always_inline]] inline Rates rates_body(const RateArgs& a) {
   // Local copies: their members are then loop invariants the vectoriser can keep in registers (loads
   // through the pointers might alias the chunk arrays).
@@ -77,7 +79,7 @@ template <bool Law>
       const Primitive w = to_primitive(U, m);
       Coefficients k = cl.evaluate_with_sound_speed_as<Law>(w.n, w.T);
       cap_diffusivities(k, w.n, m);
-      const double cs = std::sqrt(k.c2 + cl.contact_c2(w.n));
+      const double cs = std::sqrt(Contact ? k.c2 + cl.contact_c2(w.n) : k.c2);
       pa[t] = (std::fabs(w.ux) + cs) * inv0 + (std::fabs(w.uy) + cs) * inv1 + (std::fabs(w.uz) + cs) * inv2d;
       const double in = 1.0 / w.n;
       pv[t] = 2.0 * ((4.0 / 3.0) * k.mu + k.lambda) * in * inv2;
@@ -98,17 +100,26 @@ template <bool Law>
   return r;
 }
 
-template <bool Law>
+template <bool Law, bool Contact>
 Rates rates_portable(const RateArgs& a) {
-  return rates_body<Law>(a);
+  return rates_body<Law, Contact>(a);
 }
-template <bool Law>
+template <bool Law, bool Contact>
 __attribute__((target("avx2"))) Rates rates_avx2(const RateArgs& a) {
-  return rates_body<Law>(a);
+  return rates_body<Law, Contact>(a);
 }
-template <bool Law>
+template <bool Law, bool Contact>
 __attribute__((target("avx512f"))) Rates rates_avx512(const RateArgs& a) {
-  return rates_body<Law>(a);
+  return rates_body<Law, Contact>(a);
+}
+
+using RatesFn = Rates (*)(const RateArgs&);
+// The widest clone the processor runs (all give the same bits).
+template <bool Law, bool Contact>
+RatesFn widest_rates() {
+  return __builtin_cpu_supports("avx512f") ? &rates_avx512<Law, Contact>
+         : __builtin_cpu_supports("avx2")  ? &rates_avx2<Law, Contact>
+                                           : &rates_portable<Law, Contact>;
 }
 
 }  // namespace
@@ -119,15 +130,10 @@ Rates local_rates(const Box& b, const double* u, const ModelParams& m, const Clo
     a.inv[d] = b.active(d) ? 1.0 / m.spacing[d] : 0.0;
     a.inv2 += a.inv[d] * a.inv[d];
   }
-  // The widest clone the processor runs (all give the same bits), with the temperature-dependent
-  // restitution law or the constant one.
-  static const auto fn = __builtin_cpu_supports("avx512f") ? &rates_avx512<false>
-                         : __builtin_cpu_supports("avx2")  ? &rates_avx2<false>
-                                                           : &rates_portable<false>;
-  static const auto fn_law = __builtin_cpu_supports("avx512f") ? &rates_avx512<true>
-                             : __builtin_cpu_supports("avx2")  ? &rates_avx2<true>
-                                                               : &rates_portable<true>;
-  return cl.thermal() ? fn_law(a) : fn(a);
+  // With the temperature-dependent restitution law or the constant one, with the contact pressure or without.
+  static const RatesFn fn[2][2] = {{widest_rates<false, false>(), widest_rates<false, true>()},
+                                   {widest_rates<true, false>(), widest_rates<true, true>()}};
+  return fn[cl.thermal()][cl.contact()](a);
 }
 
 double TimeStepPolicy::physical_dt(const Rates& r, Limit* which) const {
