@@ -10,7 +10,7 @@ and largest one-cycle rate over the same samples (their spread says how steady t
 power at the last sample (against the noise floor of the flow's round-off, ~1e-15 sigma^2 per mode).
 Rows carry what a curve is drawn for (GROUP: the run's dense-transport cap, -cont_nu_transport, whose
 default 1 is no cap; the restitution law; the lateral fourth-difference dissipation; the contact pressure -cont_contact_pressure
-P_c and -cont_contact_nu nu_s, P_c = 0 none; f*, Δz and Δx) and the
+P_c and -cont_contact_nu nu_s, P_c = 0 none; the transport scale -cont_transport_scale; f*, Δz and Δx) and the
 seed amplitude (-cont_initial_noise), sorted by those, Gamma and wavelength L_x / m; a growing mode has s > 0.
 
 --neutral adds the neutral curve: for each GROUP and wavelength run at two or more Gammas, the Gamma
@@ -56,6 +56,7 @@ def rate_of(path, first=5):
         eps4 = float(c["cont_lateral_dissipation"]) if "cont_lateral_dissipation" in c else 1.0 / 32.0
         pc = float(c["cont_contact_pressure"]) if "cont_contact_pressure" in c else 0.0  # 0: none (older files)
         nu_s = float(c["cont_contact_nu"]) if "cont_contact_nu" in c else 0.5
+        ts = float(c["cont_transport_scale"]) if "cont_transport_scale" in c else 1.0  # 1: the closures as specified
         cyc, p = continuum_onset.mode_power(f, lx / m)  # the x-mode m, power of the unnormalised DFT
         nx = f["fields/zcm/" + next(iter(f["fields/zcm"]))].shape[1]
     p = p / float(nx) ** 2  # in sigma^2: the mean square of the mode's share of z_cm
@@ -66,17 +67,17 @@ def rate_of(path, first=5):
     s = float(np.polyfit(cyc[sel], logp, 1)[0])
     steps = np.diff(logp) / np.diff(cyc[sel])
     return {"gamma": gamma, "nu_transport": nu_t, "fstar": fstar, "dz": dz, "dx": dx, "law": law, "lateral_dissipation": eps4,
-            "contact_pressure": pc, "contact_nu": nu_s, "seed": seed, "lx": lx, "mode": m, "wavelength": lx / m, "rate": s,
+            "contact_pressure": pc, "contact_nu": nu_s, "transport_scale": ts, "seed": seed, "lx": lx, "mode": m, "wavelength": lx / m, "rate": s,
             "rate_min": float(steps.min()), "rate_max": float(steps.max()), "power_last": float(p[-1]),
             "run": os.path.dirname(os.path.abspath(path))}
 
 
-GROUP = ("nu_transport", "law", "lateral_dissipation", "contact_pressure", "contact_nu", "fstar", "dz", "dx")
+GROUP = ("nu_transport", "law", "lateral_dissipation", "contact_pressure", "contact_nu", "transport_scale", "fstar", "dz", "dx")
 
 
 def group(r):
     """What a neutral curve is drawn for: the runs' dense-transport cap, restitution law, lateral
-    fourth-difference dissipation, contact pressure (P_c and nu_s), f*, dz and dx."""
+    fourth-difference dissipation, contact pressure (P_c and nu_s), transport scale, f*, dz and dx."""
     return tuple(r[k] for k in GROUP)
 
 
@@ -138,12 +139,12 @@ def main(argv=None):
             continue
         rows.append(rate_of(path, a.first))
     rows.sort(key=lambda r: group(r) + (r["gamma"], r["wavelength"]))
-    print("| nu_t | law | eps4 | P_c | nu_s | f* | dz | dx | Gamma | seed | L_x | mode | wavelength (sigma) | rate /cycle | "
+    print("| nu_t | law | eps4 | P_c | nu_s | s_tr | f* | dz | dx | Gamma | seed | L_x | mode | wavelength (sigma) | rate /cycle | "
           "one-cycle rates | power (last) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['nu_transport']:g} | {r['law']} | {r['lateral_dissipation']:g} | {r['contact_pressure']:g} | "
-              f"{r['contact_nu']:g} | {r['fstar']:g} | {r['dz']:g} | {r['dx']:g} | {r['gamma']:.3f} | {r['seed']:g} | "
+              f"{r['contact_nu']:g} | {r['transport_scale']:g} | {r['fstar']:g} | {r['dz']:g} | {r['dx']:g} | {r['gamma']:.3f} | {r['seed']:g} | "
               f"{r['lx']:g} | {r['mode']} | "
               f"{r['wavelength']:.2f} | {r['rate']:+.3f} | "
               f"{r['rate_min']:+.2f} … {r['rate_max']:+.2f} | {r['power_last']:.2e} |")
@@ -159,17 +160,17 @@ def main(argv=None):
     if a.neutral:
         curve, critical = neutral_curve(rows)
         print("\nNeutral curve (zero of the rate in Gamma, linear between the bracketing runs):\n")
-        print("| nu_t | law | eps4 | P_c | nu_s | f* | dz | dx | wavelength (sigma) | neutral Gamma | bracket |")
-        print("|---|---|---|---|---|---|---|---|---|---|---|")
+        print("| nu_t | law | eps4 | P_c | nu_s | s_tr | f* | dz | dx | wavelength (sigma) | neutral Gamma | bracket |")
+        print("|---|---|---|---|---|---|---|---|---|---|---|---|")
         for c in curve:
             gn = f"{c['gamma_n']:.3f}" if c["bracketed"] else f"({c['kind']})"
             print(f"| {c['nu_transport']:g} | {c['law']} | {c['lateral_dissipation']:g} | {c['contact_pressure']:g} | "
-                  f"{c['contact_nu']:g} | {c['fstar']:g} | {c['dz']:g} | {c['dx']:g} | {c['wavelength']:.2f} | {gn} | "
+                  f"{c['contact_nu']:g} | {c['transport_scale']:g} | {c['fstar']:g} | {c['dz']:g} | {c['dx']:g} | {c['wavelength']:.2f} | {gn} | "
                   f"[{c['below']:.3f}, {c['above']:.3f}] |")
         print("\nLowest point (onset among the wavelengths run):\n")
         for c in critical:
             print(f"  nu_t {c['nu_transport']:g}, {c['law']}, eps4 {c['lateral_dissipation']:g}, P_c {c['contact_pressure']:g}, "
-                  f"nu_s {c['contact_nu']:g}, f* {c['fstar']:g}, dz {c['dz']:g}, dx {c['dx']:g}: Gamma_c = {c['gamma_n']:.3f} "
+                  f"nu_s {c['contact_nu']:g}, s_tr {c['transport_scale']:g}, f* {c['fstar']:g}, dz {c['dz']:g}, dx {c['dx']:g}: Gamma_c = {c['gamma_n']:.3f} "
                   f"at wavelength {c['wavelength']:.2f} (bracket [{c['below']:.3f}, {c['above']:.3f}])")
             if c["unbracketed_growing"]:
                 print("    an upper bound only: growing at every Gamma run, from below it: wavelength(s) "

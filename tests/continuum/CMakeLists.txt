@@ -54,6 +54,9 @@ set_tests_properties(continuum.onset_map_tool PROPERTIES LABELS unit)
 # tools/continuum_mode_rates.py (growth rates of a seeded mode) on synthetic runs with known rates.
 add_test(NAME continuum.mode_rates_tool COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_continuum_mode_rates.py)
 set_tests_properties(continuum.mode_rates_tool PROPERTIES LABELS unit)
+# tools/continuum_free_wave.py (a free surface wave's frequency and damping, its Faraday tongue) on synthetic data.
+add_test(NAME continuum.free_wave_tool COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_continuum_free_wave.py)
+set_tests_properties(continuum.free_wave_tool PROPERTIES LABELS unit)
 # tools/continuum_hysteresis.py (what continued patterns hold) on synthetic runs with known rates and verdicts.
 add_test(NAME continuum.hysteresis_tool COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_continuum_hysteresis.py)
 set_tests_properties(continuum.hysteresis_tool PROPERTIES LABELS unit)

@@ -63,6 +63,13 @@ with tempfile.TemporaryDirectory() as root:
     good &= tool.group(rc) != tool.group(rows["c"])
     print("contact pressure column", "ok" if good else "WRONG")
     ok &= good
+    # The transport scale (-cont_transport_scale, 1 when the file has none) separates groups too.
+    d = os.path.join(root, "scaled")
+    write_run(d, 42.0, 2, 2.2, 0.3, attrs={"cont_transport_scale": 4.0})
+    rs = tool.rate_of(os.path.join(d, "results.h5"))
+    good = rs["transport_scale"] == 4.0 and rows["c"]["transport_scale"] == 1.0 and tool.group(rs) != tool.group(rows["c"])
+    print("transport scale column", "ok" if good else "WRONG")
+    ok &= good
     # A run without a seeded mode is refused.
     d = os.path.join(root, "random")
     write_run(d, 42.0, 2, 2.2, 0.1)
