@@ -424,7 +424,15 @@ StepChoice Solver::step(double t_event, Limit event) {
                     "step rejected %d times at t = %.9g: a step of %.3g still leaves %lld cell(s) with a non-finite "
                     "value or a solid fraction above 1 (-cont_step_retries = %d, -cont_dt_floor = %.3g)",
                     attempt + 1, t, c.dt, bad_all, retries, m_settings.dt_floor);
-      throw core::Error(buf);
+      std::string what = buf;
+      // The commonest cause where the layer rests on the plate (Gamma < 1, or a long contact phase): the
+      // closures as specified let a cold layer compact without bound (docs/continuum.md "Contact pressure").
+      if (m_settings.model.closures.contact_pressure == 0)
+        what +=
+            "; if nu_max in the progress lines rose towards 1, the cold layer compacted past close packing, "
+            "which the closures as specified allow: -cont_contact_pressure stops it (docs/continuum.md "
+            "\"Contact pressure\")";
+      throw core::Error(what);
     }
     ++m_rejected;
     core::check_petsc(VecGetArray(m_u, &uf), "VecGetArray");

@@ -374,6 +374,8 @@ TEST(RejectedSteps, RedoneAtHalfTheStepFromTheSameState) {
     ADD_FAILURE() << "too few retries must stop the run";
   } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("-cont_step_retries"), std::string::npos) << e.what();
+    // Without a contact pressure the message names the option that keeps a resting layer below close packing.
+    EXPECT_NE(std::string(e.what()).find("-cont_contact_pressure"), std::string::npos) << e.what();
   }
   std::printf("rejected %lld times: dt %.4g -> %.4g\n", k, D, c.dt);
 }
