@@ -73,6 +73,12 @@ set_tests_properties(continuum.saturated_stripes PROPERTIES LABELS regression TI
 add_test(NAME continuum.law_onset
          COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/law_onset.py $<TARGET_FILE:shaker-continuum> law_onset)
 set_tests_properties(continuum.law_onset PROPERTIES LABELS regression TIMEOUT 900 ENVIRONMENT "${SHAKER_MPI_ENV}")
+# The surface gravity wave of a layer resting on the plate with a contact pressure (its frequency against the
+# inviscid dispersion, its viscous damping) and the Faraday tongue it predicts for the driven layer
+# (docs/continuum.md "The mechanism"; ~1 min).
+add_test(NAME continuum.free_wave
+         COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/free_wave.py $<TARGET_FILE:shaker-continuum> free_wave)
+set_tests_properties(continuum.free_wave PROPERTIES LABELS regression TIMEOUT 900 ENVIRONMENT "${SHAKER_MPI_ENV}")
 
 # Hard cases (validation label, -DSHAKER_VALIDATION=ON): 500 cycles of the uniform column at
 # Gamma = 1.7, 2.2, 3.0 x f* = 0.25, 0.4174, 0.6, and a 3-D 12 x 12 layer at Gamma = 3.0.
