@@ -10,13 +10,16 @@ omega0, the amplitude damping rate beta, the quality omega0 / (2 beta), and, for
 --drive (time in sqrt(sigma / g); the frequency f = f* / sqrt(H) with the scene's length scale H taken from the
 run itself, H = (f* T)^2 with T its sampling period, one plate cycle), the first Faraday tongue of the
 damped Mathieu equation x'' + 2 beta x' + omega0^2 (1 + Gamma sin(omega t)) x = 0 (gravity modulated by the
-plate in its frame; a surface wave's omega0^2 is proportional to g): detuning delta = omega / 2 - omega0,
-threshold Gamma_th = (4 / omega0) sqrt(beta^2 + delta^2), and the growth rate of the mode's power per drive
-cycle at each --gamma, 2 T (sqrt((Gamma omega0 / 4)^2 - delta^2) - beta) (first order in Gamma: indicative
-above Gamma ~ 1, where the layer leaves the plate for part of the cycle).
+plate in its frame; a surface wave's omega0^2 is proportional to g): detuning delta = omega / 2 - omega0, the
+tongue's threshold to first order in Gamma, Gamma_th = (4 / omega0) sqrt(beta^2 + delta^2) (and its first-order
+rate 2 T (sqrt((Gamma omega0 / 4)^2 - delta^2) - beta)), and the growth rate of the mode's power per drive cycle
+at each --gamma from the exact Floquet multiplier of that equation (its monodromy matrix over one drive period,
+integrated to 1e-11): 2 ln |mu_max|. Above Gamma = 1 the modulated omega0^2 changes sign for part of the cycle,
+where the real layer leaves the plate: the Mathieu model does not describe flight.
 
   tools/continuum_free_wave.py RUN_DIR ... [--from-time T0] [--drive FSTAR] [--gamma G ...] [--csv F]
-  (--csv writes one row per run: P_c, transport scale, wavelength, omega0, beta, Q, and Gamma_th for each --drive)
+  (--csv writes one row per run: P_c, transport scale, wavelength, omega0, beta, Q, and for each --drive the
+  first-order Gamma_th and the exact Floquet threshold, where that rate turns positive; nan: not up to Gamma = 3)
   tools/continuum_free_wave.py RUN_DIR ... --drive FSTAR ... --rates MODE_RATES.csv ... [--plot F.png]
   (measured growth rates of driven runs, CSVs of tools/continuum_mode_rates.py, against the tongue of the free
   wave with the same P_c, transport scale and wavelength, at each drive f*: a table, and the picture)
@@ -29,7 +32,8 @@ import sys
 
 import h5py
 import numpy as np
-from scipy.optimize import curve_fit
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq, curve_fit
 
 
 def signed_amplitude(path):
@@ -91,14 +95,47 @@ def fit_free_wave(t, a):
             "amplitude": float(abs(p[0])), "residual_rms": rms}
 
 
-def faraday(omega0, beta, omega_drive, gamma):
-    """First tongue of the damped Mathieu equation: detuning, threshold, power growth rate per drive cycle."""
+def faraday_first_order(omega0, beta, omega_drive, gamma):
+    """First tongue of the damped Mathieu equation to first order in Gamma: detuning, threshold, power growth
+    rate per drive cycle."""
     delta = omega_drive / 2 - omega0
     gth = 4.0 / omega0 * math.sqrt(beta * beta + delta * delta)
     x = (gamma * omega0 / 4.0) ** 2 - delta * delta
     s = (math.sqrt(x) if x > 0 else 0.0) - beta
     period = 2 * math.pi / omega_drive
     return delta, gth, 2.0 * s * period
+
+
+def floquet_rate(omega0, beta, omega_drive, gamma):
+    """Power growth per drive cycle of x'' + 2 beta x' + omega0^2 (1 - Gamma sin(omega t)) x = 0: 2 ln |mu| of
+    the larger Floquet multiplier (the monodromy matrix from two solutions over one period)."""
+    period = 2 * math.pi / omega_drive
+
+    def rhs(t, y):
+        return [y[1], -2 * beta * y[1] - omega0 ** 2 * (1 - gamma * math.sin(omega_drive * t)) * y[0]]
+
+    cols = [solve_ivp(rhs, (0, period), y0, rtol=1e-11, atol=1e-14).y[:, -1] for y0 in ([1.0, 0.0], [0.0, 1.0])]
+    mu = np.linalg.eigvals(np.array(cols).T)
+    return 2.0 * math.log(float(np.max(np.abs(mu))))
+
+
+def floquet_threshold(omega0, beta, omega_drive, gamma_max=3.0):
+    """The smallest Gamma (to 1e-4) at which the exact Floquet rate turns positive, searched on a 0.05 grid up
+    to gamma_max and refined by bisection; nan when it stays negative."""
+    grid = np.arange(0.0, gamma_max + 1e-12, 0.05)
+    prev = floquet_rate(omega0, beta, omega_drive, grid[0])
+    for g0, g1 in zip(grid[:-1], grid[1:]):
+        cur = floquet_rate(omega0, beta, omega_drive, g1)
+        if prev < 0 <= cur:
+            return float(brentq(lambda g: floquet_rate(omega0, beta, omega_drive, g), g0, g1, xtol=1e-4))
+        prev = cur
+    return float("nan")
+
+
+def faraday(omega0, beta, omega_drive, gamma):
+    """Detuning and first-order threshold of the first tongue, and the exact Floquet power growth per cycle."""
+    delta, gth, _ = faraday_first_order(omega0, beta, omega_drive, gamma)
+    return delta, gth, floquet_rate(omega0, beta, omega_drive, gamma)
 
 
 def main(argv=None):
@@ -144,8 +181,9 @@ def compare(rows, a):
     """Measured rates against the tongue of the matching free wave; optionally the picture."""
     measured = read_rates(a.rates)
     curves = []
-    print("\n| P_c | transport scale | wavelength | f* | Gamma | measured rate | predicted | difference |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("\n| P_c | transport scale | wavelength | f* | Gamma | measured rate | Mathieu (Floquet) | difference | "
+          "first order |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for row in rows:
         for fstar in a.drive:
             pts = sorted((m for m in measured if m["contact_pressure"] == row["contact_pressure"]
@@ -157,28 +195,32 @@ def compare(rows, a):
                 continue
             omega = 2 * math.pi * fstar / math.sqrt(row["height"])
             for m in pts:
-                pred = faraday(row["omega0"], row["beta"], omega, m["gamma"])[2]
+                pred = floquet_rate(row["omega0"], row["beta"], omega, m["gamma"])
+                first = faraday_first_order(row["omega0"], row["beta"], omega, m["gamma"])[2]
                 print(f"| {row['contact_pressure']:g} | {row['transport_scale']:g} | {row['wavelength']:g} | {fstar:g} | "
-                      f"{m['gamma']:g} | {m['rate']:+.3f} | {pred:+.3f} | {m['rate'] - pred:+.3f} |")
+                      f"{m['gamma']:g} | {m['rate']:+.3f} | {pred:+.3f} | {m['rate'] - pred:+.3f} | {first:+.3f} |")
             curves.append((row, fstar, omega, pts))
     if a.plot and curves:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         fig, ax = plt.subplots(figsize=(7, 4.5))
-        g = np.linspace(0, 2.7, 271)
+        g = np.linspace(0, 2.7, 109)
         for i, (row, fstar, omega, pts) in enumerate(curves):
             col = f"C{i}"
             label = (f"f* {fstar:g}, λ {row['wavelength']:g}σ, P_c {row['contact_pressure']:g}"
                      + (f", transport ×{row['transport_scale']:g}" if row["transport_scale"] != 1 else ""))
-            ax.plot(g, [faraday(row["omega0"], row["beta"], omega, x)[2] for x in g], "-", color=col, lw=1.2,
-                    label=label + f" (tongue: ω₀ {row['omega0']:.3f}, β {row['beta']:.3f})")
+            ax.plot(g, [floquet_rate(row["omega0"], row["beta"], omega, x) for x in g], "-", color=col, lw=1.2,
+                    label=label + f" (ω₀ {row['omega0']:.3f}, β {row['beta']:.3f})")
+            ax.plot(g, [faraday_first_order(row["omega0"], row["beta"], omega, x)[2] for x in g], "--", color=col,
+                    lw=0.7)
             ax.plot([m["gamma"] for m in pts], [m["rate"] for m in pts], "o", color=col, ms=4)
         ax.axhline(0, color="k", lw=0.6)
         ax.axvline(1, color="0.5", lw=0.6, ls=":")
         ax.set_xlabel("Γ")
         ax.set_ylabel("growth rate of the mode's power per cycle")
-        ax.set_title("Seeded-mode rates (dots) against the free wave's Faraday tongue (lines)", fontsize=9)
+        ax.set_title("Seeded-mode rates (dots) against the free wave's damped Mathieu equation\n"
+                     "(lines: exact Floquet rate; dashed: first order in Γ; Γ > 1: the layer flies)", fontsize=9)
         ax.legend(fontsize=6.5, loc="lower right")
         fig.tight_layout()
         fig.savefig(a.plot, dpi=130)
@@ -201,9 +243,12 @@ def one_run(run, a):
         omega = 2 * math.pi * fstar / math.sqrt(info["height"])
         for g in a.gamma or [1.0]:
             delta, gth, rate = faraday(r["omega0"], r["beta"], omega, g)
-            print(f"  drive f* = {fstar:g} (omega/2 = {omega / 2:.4f}): detuning {delta:+.4f}, Gamma_th = {gth:.3f}; "
-                  f"Gamma = {g:g}: power growth {rate:+.3f} per cycle")
+            print(f"  drive f* = {fstar:g} (omega/2 = {omega / 2:.4f}): detuning {delta:+.4f}, Gamma_th = {gth:.3f} "
+                  f"(first order); Gamma = {g:g}: power growth {rate:+.3f} per cycle (Floquet)")
         row[f"gamma_th_fstar{fstar:g}"] = gth
+        row[f"gamma_floquet_fstar{fstar:g}"] = floquet_threshold(r["omega0"], r["beta"], omega)
+        print(f"  drive f* = {fstar:g}: the exact Floquet rate turns positive at Gamma = "
+              f"{row[f'gamma_floquet_fstar{fstar:g}']:.3f}")
     return row
 
 

@@ -14,11 +14,11 @@ A 42 x 6 box at f* = 0.25 (ceiling 20 sigma), contact pressure P_c = 1e-6, one s
   * its damping is viscous: beta grows by a factor 1.6-2.2 with the transport coefficients doubled
     (-cont_transport_scale 2; measured 1.9, the rest numerical and collisional-cooling damping) and by 2.5-4.5
     at half the wavelength (k^2 gives 4; measured 3.5);
-  * driven at Gamma = 0.45 (inside the tongue's no-growth band) and 0.75 (above its threshold 0.64), the
-    seeded lambda = 42 sigma mode's power changes at the rate the damped Mathieu tongue of that free wave
-    predicts, 2 T (sqrt((Gamma omega0 / 4)^2 - delta^2) - beta) per cycle (fitted from cycle 3 over 30 cycles),
-    to 0.06 per cycle (measured differences 0.013 and 0.036; the tongue is first order in Gamma, and the
-    fit window holds a little of the settling).
+  * driven at Gamma = 0.45 (below the Faraday threshold 0.68) and 0.75 (above it), the seeded lambda = 42 sigma
+    mode's power changes at the rate of the damped Mathieu equation of that free wave, x'' + 2 beta x' + omega0^2
+    (1 - Gamma sin(omega t)) x = 0 (its exact Floquet rate; tools/continuum_free_wave.py), fitted from cycle 3
+    over 30 cycles, to 0.06 per cycle (measured differences 0.013 and 0.044: the Mathieu model's constant
+    damping is an idealisation of the layer's, and the fit window holds a little of the settling).
 """
 import math
 import os

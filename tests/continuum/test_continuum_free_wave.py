@@ -4,7 +4,8 @@ a(t) = A exp(-beta t) cos(omega0 t + phi) (with a second, undamped mode m + 1 in
 ignore) gives omega0 and beta back (to 1e-6 relative: the data are exact, so only the fit's tolerance is
 left), and the Faraday tongue of the damped Mathieu equation has its closed-form limits: at exact resonance
 (delta = 0) the threshold is 4 beta / omega0 and the power grows at 2 T (Gamma omega0 / 4 - beta) per cycle;
-without damping the threshold is 4 |delta| / omega0 and a Gamma inside it gives no growth."""
+without damping the threshold is 4 |delta| / omega0 and a Gamma inside it gives no growth; the exact Floquet
+rate is the damping alone without drive, the first-order rate at small Gamma, neutral outside the tongue."""
 import math
 import os
 import sys
@@ -43,18 +44,31 @@ with tempfile.TemporaryDirectory() as root:
     ok &= tool.main([root, "--drive", "0.25", "--gamma", "1.0", "--csv", out]) == 0
     with open(out) as f:
         lines = f.read().splitlines()
-    good = len(lines) == 2 and lines[0].split(",")[-1] == "gamma_th_fstar0.25"
-    good &= abs(float(lines[1].split(",")[-1]) - 4 / OMEGA0 * math.hypot(BETA, math.pi * 0.25 / math.sqrt(H) - OMEGA0)) < 1e-6
+    good = len(lines) == 2 and lines[0].split(",")[-2] == "gamma_th_fstar0.25"
+    good &= abs(float(lines[1].split(",")[-2]) - 4 / OMEGA0 * math.hypot(BETA, math.pi * 0.25 / math.sqrt(H) - OMEGA0)) < 1e-6
     print("csv", lines, "ok" if good else "WRONG")
     ok &= good
-# Tongue limits.
+# Tongue limits (first order in Gamma).
 omega = 2 * OMEGA0  # exact resonance
-delta, gth, rate = tool.faraday(OMEGA0, BETA, omega, 0.5)
+delta, gth, rate = tool.faraday_first_order(OMEGA0, BETA, omega, 0.5)
 T = 2 * math.pi / omega
 good = abs(delta) < 1e-15 and abs(gth - 4 * BETA / OMEGA0) < 1e-12 and abs(rate - 2 * T * (0.5 * OMEGA0 / 4 - BETA)) < 1e-12
-delta, gth, rate = tool.faraday(OMEGA0, 0.0, 2 * (OMEGA0 + 0.02), 0.2)
+delta, gth, rate = tool.faraday_first_order(OMEGA0, 0.0, 2 * (OMEGA0 + 0.02), 0.2)
 good &= abs(gth - 4 * 0.02 / OMEGA0) < 1e-12 and rate == 0.0  # 0.2 < 4 * 0.02 / 0.31 = 0.258: inside no growth
 print("tongue", "ok" if good else "WRONG")
+ok &= good
+# The exact Floquet rate: without drive the damping alone, -2 beta T per cycle (to the integrator's 1e-9); at
+# resonance and small Gamma the first-order rate (the next order is O(Gamma^2): at Gamma = 0.02, 2 T Gamma omega0
+# / 4 = 0.063 and the difference must be below 1 % of it); outside the tongue, undamped, neutral (|mu| = 1).
+good = abs(tool.floquet_rate(OMEGA0, BETA, omega, 0.0) + 2 * BETA * T) < 1e-9
+small = tool.faraday_first_order(OMEGA0, 0.0, omega, 0.02)[2]
+good &= abs(tool.floquet_rate(OMEGA0, 0.0, omega, 0.02) - small) < 0.01 * small
+good &= abs(tool.floquet_rate(OMEGA0, 0.0, 2 * (OMEGA0 + 0.02), 0.2)) < 1e-8
+good &= tool.faraday(OMEGA0, BETA, omega, 0.5)[2] == tool.floquet_rate(OMEGA0, BETA, omega, 0.5)
+# The Floquet threshold against the first-order one where they must agree: weak damping and small detuning.
+th = tool.floquet_threshold(OMEGA0, 0.002, 2 * (OMEGA0 + 0.002))
+good &= abs(th - tool.faraday_first_order(OMEGA0, 0.002, 2 * (OMEGA0 + 0.002), 0.0)[1]) < 0.02 * th
+print("floquet", th, "ok" if good else "WRONG")
 ok &= good
 print("PASS" if ok else "FAIL")
 sys.exit(0 if ok else 1)
