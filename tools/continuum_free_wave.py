@@ -3,26 +3,27 @@
 (docs/continuum.md "Contact pressure", the mechanism of its instability).
 
 A run at Gamma = 0 seeded with one lateral mode (-cont_initial_mode m) leaves the layer to settle on the
-plate and the mode to oscillate freely: the mode's signed amplitude a(t) (the cos(2 pi m x / L_x)
-coefficient of z_cm(x, y) at the column centres x, averaged over y, from /fields/zcm; the run's f* only sets how often it is sampled)
-is fitted from --from-time on by a damped cosine a = A exp(-beta t) cos(omega0 t + phi) + c. Printed:
+plate and the mode to oscillate freely: the mode's signed amplitude a(t) (the cos(2 pi m x / L_x) coefficient
+of z_cm(x, y) at the column centres x, averaged over y, from /fields/zcm; the run's f* only sets how often it is
+sampled) is fitted from --from-time on by a damped cosine a = A exp(-beta t) cos(omega0 t + phi) + c. Printed:
 omega0, the amplitude damping rate beta, the quality omega0 / (2 beta), and, for each drive f* given with
 --drive (time in sqrt(sigma / g); the frequency f = f* / sqrt(H) with the scene's length scale H taken from the
-run itself, H = (f* T)^2 with T its sampling period, one plate cycle), the first Faraday tongue of the
-damped Mathieu equation x'' + 2 beta x' + omega0^2 (1 + Gamma sin(omega t)) x = 0 (gravity modulated by the
-plate in its frame; a surface wave's omega0^2 is proportional to g): detuning delta = omega / 2 - omega0, the
-tongue's threshold to first order in Gamma, Gamma_th = (4 / omega0) sqrt(beta^2 + delta^2) (and its first-order
-rate 2 T (sqrt((Gamma omega0 / 4)^2 - delta^2) - beta)), and the growth rate of the mode's power per drive cycle
-at each --gamma from the exact Floquet multiplier of that equation (its monodromy matrix over one drive period,
-integrated to 1e-11): 2 ln |mu_max|. Above Gamma = 1 the modulated omega0^2 changes sign for part of the cycle,
-where the real layer leaves the plate: the Mathieu model does not describe flight.
+run itself, H = (f* T)^2 with T its sampling period, one plate cycle), the damped Mathieu equation
+x'' + 2 beta x' + omega0^2 (1 - Gamma sin(omega t)) x = 0 (gravity modulated by the plate in its frame; a surface
+wave's omega0^2 is proportional to g): the detuning delta = omega / 2 - omega0, its first tongue's threshold to
+first order in Gamma, Gamma_th = (4 / omega0) sqrt(beta^2 + delta^2) (first-order rate 2 T (sqrt((Gamma omega0 /
+4)^2 - delta^2) - beta)), and the growth rate of the mode's power per drive cycle at each --gamma from the exact
+Floquet multiplier of the equation (its monodromy matrix over one drive period, integrated to 1e-11):
+2 ln |mu_max|, with the Gamma where that rate turns positive. Above Gamma = 1 the modulated omega0^2 changes sign
+for part of the cycle, where the real layer leaves the plate: the Mathieu model does not describe flight.
 
   tools/continuum_free_wave.py RUN_DIR ... [--from-time T0] [--drive FSTAR] [--gamma G ...] [--csv F]
   (--csv writes one row per run: P_c, transport scale, wavelength, omega0, beta, Q, and for each --drive the
   first-order Gamma_th and the exact Floquet threshold, where that rate turns positive; nan: not up to Gamma = 3)
   tools/continuum_free_wave.py RUN_DIR ... --drive FSTAR ... --rates MODE_RATES.csv ... [--plot F.png]
-  (measured growth rates of driven runs, CSVs of tools/continuum_mode_rates.py, against the tongue of the free
-  wave with the same P_c, transport scale and wavelength, at each drive f*: a table, and the picture)
+  (measured growth rates of driven runs, CSVs of tools/continuum_mode_rates.py, against the exact and first-order
+  Mathieu rates of the free wave with the same P_c, nu_s, transport scale, wavelength, dz and dx, at each drive f*:
+  a table, and the picture)
 """
 import argparse
 import csv
@@ -178,7 +179,7 @@ def read_rates(paths):
 
 
 def compare(rows, a):
-    """Measured rates against the tongue of the matching free wave; optionally the picture."""
+    """Measured rates against the Mathieu rates of the matching free wave; optionally the picture."""
     measured = read_rates(a.rates)
     curves = []
     print("\n| P_c | transport scale | wavelength | f* | Gamma | measured rate | Mathieu (Floquet) | difference | "
@@ -228,7 +229,7 @@ def compare(rows, a):
 
 
 def one_run(run, a):
-    """Fit one run, print it and its Faraday tongues; the CSV row."""
+    """Fit one run, print it and its Mathieu rates and thresholds; the CSV row."""
     t, amp, info = signed_amplitude(os.path.join(run, "results.h5"))
     sel = t >= a.from_time
     r = fit_free_wave(t[sel], amp[sel])
