@@ -36,20 +36,14 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq, curve_fit
 
+from continuum_mode_rates import seeded_run  # same directory: a seeded-mode run's settings
+
 
 def signed_amplitude(path):
     """Times and the cos coefficient of the seeded x-mode of z_cm (sigma), averaged over y."""
     with h5py.File(path, "r") as f:
-        c = f["config"].attrs
-        m = int(c["cont_initial_mode"]) if "cont_initial_mode" in c else 0
-        if m < 1:
-            raise ValueError(f"{path}: not a seeded-mode run (-cont_initial_mode 0)")
-        fstar = float(c["fstar"])
-        lx = float(c["lx"])
-        pc = float(c["cont_contact_pressure"]) if "cont_contact_pressure" in c else 0.0
-        ts = float(c["cont_transport_scale"]) if "cont_transport_scale" in c else 1.0
-        grid = {"dz": float(c["cont_dz"]) if "cont_dz" in c else 0.25, "dx": float(c["cont_dx"]) if "cont_dx" in c else 2.0,
-                "contact_nu": float(c["cont_contact_nu"]) if "cont_contact_nu" in c else 0.5}
+        run = seeded_run(path, f["config"].attrs)
+        m, lx, fstar = run["mode"], run["lx"], run["fstar"]
         t, a = [], []
         for k in sorted(f["fields/zcm"].keys()):
             d = f["fields/zcm/" + k]
@@ -59,8 +53,7 @@ def signed_amplitude(path):
             a.append(float(np.mean((z - z.mean()) @ basis)) * 2.0 / nx)
             t.append(float(d.attrs["time"]))
             period = float(d.attrs["time"]) / float(d.attrs["cycle"])
-    return np.array(t), np.array(a), {"mode": m, "lx": lx, "fstar": fstar, "wavelength": lx / m,
-                                      "height": (fstar * period) ** 2, "contact_pressure": pc, "transport_scale": ts, **grid}
+    return np.array(t), np.array(a), dict(run, wavelength=lx / m, height=(fstar * period) ** 2)
 
 
 def damped_cosine(t, amp, beta, omega, phi, c):

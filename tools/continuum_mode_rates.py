@@ -38,25 +38,34 @@ import numpy as np
 import continuum_onset  # same directory: the mode power of /fields/zcm
 
 
+def seeded_run(path, c):
+    """A seeded-mode run's settings from its /config attributes: the seeded mode m, L_x, Gamma, the seed's
+    amplitude and the GROUP keys (the defaults of older files that lack an option)."""
+    m = int(c["cont_initial_mode"]) if "cont_initial_mode" in c else 0
+    if m < 1:
+        raise ValueError(f"{path}: not a seeded-mode run (-cont_initial_mode 0)")
+
+    def real(key, default):
+        return float(c[key]) if key in c else default
+
+    return {"mode": m, "lx": float(c["lx"]), "gamma": real("gamma", float("nan")),
+            "seed": real("cont_initial_noise", float("nan")),
+            "nu_transport": real("cont_nu_transport", 1.0),  # >= 1: no cap (as specified)
+            "law": str(c["cont_restitution_law"]) if "cont_restitution_law" in c else "constant",
+            "lateral_dissipation": real("cont_lateral_dissipation", 1.0 / 32.0),
+            "contact_pressure": real("cont_contact_pressure", 0.0),  # 0: none (older files)
+            "contact_nu": real("cont_contact_nu", 0.5),
+            "transport_scale": real("cont_transport_scale", 1.0),  # 1: the closures as specified
+            "fstar": real("fstar", -1.0),  # -1: not in the file (groups and sorts)
+            "dz": real("cont_dz", -1.0),
+            "dx": real("cont_dx", 2.0)}  # the option's default (older files lack it)
+
+
 def rate_of(path, first=5):
     """One run's row: gamma, lx, mode, wavelength, fitted rate, one-cycle rate range, last power."""
     with h5py.File(path, "r") as f:
-        c = f["config"].attrs
-        m = int(c["cont_initial_mode"]) if "cont_initial_mode" in c else 0
-        if m < 1:
-            raise ValueError(f"{path}: not a seeded-mode run (-cont_initial_mode 0)")
-        lx = float(c["lx"])
-        gamma = float(c["gamma"]) if "gamma" in c else float("nan")
-        nu_t = float(c["cont_nu_transport"]) if "cont_nu_transport" in c else 1.0  # >= 1: no cap (as specified)
-        seed = float(c["cont_initial_noise"]) if "cont_initial_noise" in c else float("nan")
-        fstar = float(c["fstar"]) if "fstar" in c else -1.0  # -1: not in the file (groups and sorts)
-        dz = float(c["cont_dz"]) if "cont_dz" in c else -1.0
-        dx = float(c["cont_dx"]) if "cont_dx" in c else 2.0  # the option's default (older files lack it)
-        law = str(c["cont_restitution_law"]) if "cont_restitution_law" in c else "constant"
-        eps4 = float(c["cont_lateral_dissipation"]) if "cont_lateral_dissipation" in c else 1.0 / 32.0
-        pc = float(c["cont_contact_pressure"]) if "cont_contact_pressure" in c else 0.0  # 0: none (older files)
-        nu_s = float(c["cont_contact_nu"]) if "cont_contact_nu" in c else 0.5
-        ts = float(c["cont_transport_scale"]) if "cont_transport_scale" in c else 1.0  # 1: the closures as specified
+        run = seeded_run(path, f["config"].attrs)
+        lx, m = run["lx"], run["mode"]
         cyc, p = continuum_onset.mode_power(f, lx / m)  # the x-mode m, power of the unnormalised DFT
         nx = f["fields/zcm/" + next(iter(f["fields/zcm"]))].shape[1]
     p = p / float(nx) ** 2  # in sigma^2: the mean square of the mode's share of z_cm
@@ -66,10 +75,8 @@ def rate_of(path, first=5):
     logp = np.log(np.maximum(p[sel], 1e-300))
     s = float(np.polyfit(cyc[sel], logp, 1)[0])
     steps = np.diff(logp) / np.diff(cyc[sel])
-    return {"gamma": gamma, "nu_transport": nu_t, "fstar": fstar, "dz": dz, "dx": dx, "law": law, "lateral_dissipation": eps4,
-            "contact_pressure": pc, "contact_nu": nu_s, "transport_scale": ts, "seed": seed, "lx": lx, "mode": m, "wavelength": lx / m, "rate": s,
-            "rate_min": float(steps.min()), "rate_max": float(steps.max()), "power_last": float(p[-1]),
-            "run": os.path.dirname(os.path.abspath(path))}
+    return dict(run, wavelength=lx / m, rate=s, rate_min=float(steps.min()), rate_max=float(steps.max()),
+                power_last=float(p[-1]), run=os.path.dirname(os.path.abspath(path)))
 
 
 GROUP = ("nu_transport", "law", "lateral_dissipation", "contact_pressure", "contact_nu", "transport_scale", "fstar", "dz", "dx")
