@@ -85,7 +85,7 @@ def main():
         measured = cmr.rate_of(os.path.join(d, "results.h5"), 3)["rate"]
         predicted = fw.faraday(r42["omega0"], r42["beta"], omega, g)[2]
         good = abs(measured - predicted) < 0.06
-        print(f"Gamma {g}: rate {measured:+.3f} per cycle, tongue {predicted:+.3f}: {'ok' if good else 'WRONG'}")
+        print(f"Gamma {g}: rate {measured:+.3f} per cycle, Mathieu (Floquet) {predicted:+.3f}: {'ok' if good else 'WRONG'}")
         ok &= good
     print("PASS" if ok else "FAIL")
     return 0 if ok else 1
