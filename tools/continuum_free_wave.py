@@ -52,7 +52,7 @@ def signed_amplitude(path):
             basis = np.cos(2 * np.pi * m * (np.arange(nx) + 0.5) / nx)  # the seed's cos at the column centres
             a.append(float(np.mean((z - z.mean()) @ basis)) * 2.0 / nx)
             t.append(float(d.attrs["time"]))
-            period = float(d.attrs["time"]) / float(d.attrs["cycle"])
+        period = t[-1] / float(d.attrs["cycle"])  # one plate cycle: the sampling period
     return np.array(t), np.array(a), dict(run, wavelength=lx / m, height=(fstar * period) ** 2)
 
 
