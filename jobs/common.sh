@@ -14,8 +14,48 @@ EXE="${EXE:-$SHAKER_BUILD/bin/shaker-$MODEL}"
 if command -v srun >/dev/null 2>&1 && [ -n "${SLURM_JOB_ID:-}" ]; then
   LAUNCH=(srun --ntasks="$NTASKS")
 else
-  LAUNCH=(mpiexec -n "$NTASKS" --oversubscribe)
+  # Its own session: a Ctrl-C at the terminal reaches the script (which stops the ranks, below), not mpiexec.
+  LAUNCH=(setsid mpiexec -n "$NTASKS" --oversubscribe)
 fi
+# launch ARGS...: runs ARGS under the launcher and waits. A SIGTERM or SIGINT to the job script is passed on
+# as SIGTERM to the solver's processes themselves, which finish their cycle, write a checkpoint and stop
+# (docs/io.md "io::SignalWatch"); the script then exits with status 143 instead of going on to a scan's next
+# run, and the same command resumes. Signalled itself, mpiexec passes SIGTERM on but kills its ranks a
+# second later (Open MPI's odls_base_sigkill_timeout), before a cycle of a large scene can end: signal the
+# script, not mpiexec. Under SLURM srun is signalled (sbatch --signal) and forwards to the tasks itself.
+launch() {
+  "${LAUNCH[@]}" "$@" &
+  local pid=$! rc=0
+  SHAKER_STOPPING=
+  trap '_shaker_stop_solver '"$pid" TERM INT
+  while :; do
+    wait "$pid" && rc=0 || rc=$?
+    kill -0 "$pid" 2>/dev/null || break
+  done
+  trap - TERM INT
+  if [ -n "$SHAKER_STOPPING" ]; then
+    echo "jobs: stopped by a signal (the solver wrote a checkpoint; the same command resumes)" >&2
+    exit 143
+  fi
+  return "$rc"
+}
+# The solver's processes among the descendants of PID get SIGTERM; where there are none (srun starts its
+# tasks elsewhere), PID itself.
+_shaker_stop_solver() {
+  SHAKER_STOPPING=1
+  local p found=
+  for p in $(_shaker_descendants "$1"); do
+    case "$(ps -o comm= -p "$p" 2>/dev/null)" in shaker-*) kill -TERM "$p" 2>/dev/null && found=1 ;; esac
+  done
+  [ -n "$found" ] || kill -TERM "$1" 2>/dev/null || true
+}
+_shaker_descendants() {
+  local c
+  for c in $(ps -o pid= --ppid "$1" 2>/dev/null); do
+    echo "$c"
+    _shaker_descendants "$c"
+  done
+}
 SCENE_OPT=()
 [ -n "${SCENE:-}" ] && SCENE_OPT=(-options_file_yaml "$SCENE")
 mkdir -p "$OUTDIR"

@@ -29,7 +29,7 @@ from=$(printf '%s/checkpoints/continuum-%09d.h5' "$grow" "$GROW_CYCLES")
 if [ ! -f "$from" ]; then
   echo "continuum hysteresis: growing at Gamma = $GROW -> $grow"
   resume_from "$grow"
-  "${LAUNCH[@]}" "$EXE" "${SCENE_OPT[@]}" -gamma "$GROW" -transient_cycles "$GROW_CYCLES" -average_cycles 0 \
+  launch "$EXE" "${SCENE_OPT[@]}" -gamma "$GROW" -transient_cycles "$GROW_CYCLES" -average_cycles 0 \
     -output "$grow" "${RESTART[@]}" ${OPTS:-} ${GROW_OPTS:-} >"$grow/log.txt" 2>&1 ||
     { echo "  failed (see $grow/log.txt)"; exit 1; }
 fi
@@ -39,7 +39,7 @@ for g in $GAMMAS; do
   same_options "$dir" "${SCENE_OPT[@]}" -gamma "$g" ${OPTS:-} ${CONT_OPTS:-} || exit 1
   [ -f "$dir/results.h5" ] && continue
   echo "continuum hysteresis: Gamma = $g from $from -> $dir"
-  "${LAUNCH[@]}" "$EXE" "${SCENE_OPT[@]}" -gamma "$g" -transient_cycles "$CYCLES" -average_cycles 0 \
+  launch "$EXE" "${SCENE_OPT[@]}" -gamma "$g" -transient_cycles "$CYCLES" -average_cycles 0 \
     -output "$dir" -cont_initial_state "$from" ${OPTS:-} ${CONT_OPTS:-} >"$dir/log.txt" 2>&1 ||
     { echo "  failed (see $dir/log.txt)"; }
 done

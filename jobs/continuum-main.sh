@@ -20,7 +20,7 @@ if [ -f "$OUTDIR/results.h5" ] && done_already "$OUTDIR/results.h5"; then
 else
   restart=()
   if ls "$OUTDIR"/checkpoints/continuum-*.h5 >/dev/null 2>&1; then restart=(-restart latest); fi
-  "${LAUNCH[@]}" "$EXE" "${SCENE_OPT[@]}" -output "$OUTDIR" -transient_cycles "$CYCLES" -average_cycles 0 \
+  launch "$EXE" "${SCENE_OPT[@]}" -output "$OUTDIR" -transient_cycles "$CYCLES" -average_cycles 0 \
     -cont_checkpoint_every 10 -progress_interval 30 "${restart[@]}" "$@"
 fi
 "$SHAKER_PYTHON" "$SHAKER_ROOT/tools/plot_zcm.py" "$OUTDIR/results.h5" --field zcm --last 2 --psi -o "$OUTDIR/zcm.png"

@@ -31,7 +31,7 @@ for g in $GAMMAS; do
     RESTART=(-restart latest)
   fi
   echo "continuum onset: Gamma = $g -> $dir"
-  "${LAUNCH[@]}" "$EXE" "${SCENE_OPT[@]}" -gamma "$g" "${LY_OPT[@]}" -transient_cycles "$TRANSIENT" \
+  launch "$EXE" "${SCENE_OPT[@]}" -gamma "$g" "${LY_OPT[@]}" -transient_cycles "$TRANSIENT" \
     -average_cycles "$AVERAGE" -output "$dir" "${RESTART[@]}" ${OPTS:-} -log_view ":$dir/log_view.txt" \
     >"$dir/log.txt" 2>&1 || { echo "  failed (see $dir/log.txt)"; }
 done

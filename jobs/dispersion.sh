@@ -25,7 +25,7 @@ for fs in $FSTARS; do
   if run_finished "$dir" "$AVERAGE" $((TRANSIENT + AVERAGE)); then continue; fi
   resume_from "$dir"
   echo "dispersion ($MODEL): f* = $fs -> $dir"
-  "${LAUNCH[@]}" "$EXE" "${SCENE_OPT[@]}" -fstar "$fs" -transient_cycles "$TRANSIENT" -average_cycles "$AVERAGE" \
+  launch "$EXE" "${SCENE_OPT[@]}" -fstar "$fs" -transient_cycles "$TRANSIENT" -average_cycles "$AVERAGE" \
     -output "$dir" "${RESTART[@]}" -progress_interval 120 ${OPTS:-} >"$dir/log.txt" 2>&1 ||
     { echo "  failed (see $dir/log.txt)"; }
 done

@@ -21,7 +21,7 @@ if [ -f "$OUTDIR/results.h5" ] && done_already "$OUTDIR/results.h5"; then
 else
   restart=()
   if ls "$OUTDIR"/checkpoints/md-*.h5 >/dev/null 2>&1; then restart=(-restart latest); fi
-  "${LAUNCH[@]}" "$EXE" "${SCENE_OPT[@]}" -output "$OUTDIR" -transient_cycles "$TRANSIENT" -average_cycles "$AVERAGE" \
+  launch "$EXE" "${SCENE_OPT[@]}" -output "$OUTDIR" -transient_cycles "$TRANSIENT" -average_cycles "$AVERAGE" \
     -progress_interval 30 "${restart[@]}" "$@"
 fi
 "$SHAKER_PYTHON" "$SHAKER_ROOT/tools/plot_zcm.py" "$OUTDIR/results.h5" --field zcm2 --last 2 --psi -o "$OUTDIR/zcm.png"

@@ -24,7 +24,7 @@ for g in $GAMMAS; do
   if run_finished "$dir" "$AVERAGE" $((TRANSIENT + AVERAGE)); then continue; fi
   resume_from "$dir"
   echo "md onset: Gamma = $g -> $dir"
-  "${LAUNCH[@]}" "$EXE" "${SCENE_OPT[@]}" -gamma "$g" -transient_cycles "$TRANSIENT" -average_cycles "$AVERAGE" \
+  launch "$EXE" "${SCENE_OPT[@]}" -gamma "$g" -transient_cycles "$TRANSIENT" -average_cycles "$AVERAGE" \
     -output "$dir" "${RESTART[@]}" -progress_interval 120 ${OPTS:-} -log_view ":$dir/log_view.txt" \
     >"$dir/log.txt" 2>&1 || { echo "  failed (see $dir/log.txt)"; }
 done

@@ -7,5 +7,5 @@ set -euo pipefail
 source "$(dirname "$0")/common.sh"
 RESTART=()
 if ls "$OUTDIR"/checkpoints/*.h5 >/dev/null 2>&1; then RESTART=(-restart latest); fi
-exec "${LAUNCH[@]}" "$EXE" "${SCENE_OPT[@]}" -output "$OUTDIR" "${RESTART[@]}" ${OPTS:-} "$@" \
+launch "$EXE" "${SCENE_OPT[@]}" -output "$OUTDIR" "${RESTART[@]}" ${OPTS:-} "$@" \
   -log_view ":$OUTDIR/log_view.txt"

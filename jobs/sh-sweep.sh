@@ -6,8 +6,8 @@
 #   jobs/sh-sweep.sh runs/sh-sweep "-0.2 -0.15 -0.1 -0.05 0 0.05 0.1 0.15 0.2" scenes/sh-demo.yaml
 # Each value runs in OUTDIR/eps<value>. A finished run (results with a summary) is kept; an interrupted
 # one resumes from its newest checkpoint; so rerunning the same command completes a sweep. The runs are
-# independent processes, one after the other here; on a cluster use jobs/slurm-sweep.sbatch with
-# MODEL=sh PARAM=sh_eps, then `tools/sh_sweep.py OUTDIR` to collect.
+# independent processes, one after the other here (each one's output in OUTDIR/eps<value>/log.txt); on a
+# cluster use jobs/slurm-sweep.sbatch with MODEL=sh PARAM=sh_eps, then `tools/sh_sweep.py OUTDIR` to collect.
 set -euo pipefail
 [ $# -ge 2 ] || { sed -n '2,10p' "$0"; exit 2; }
 OUT=$1
@@ -27,6 +27,9 @@ for eps in $EPS_LIST; do
   restart=()
   if ls "$dir"/checkpoints/sh-*.h5 >/dev/null 2>&1; then restart=(-restart latest); fi
   echo "sh-sweep: eps = $eps -> $dir"
-  "${LAUNCH[@]}" "$EXE" "${SCENE_OPT[@]}" -sh_eps "$eps" -output "$dir" "${restart[@]}" "$@" | tail -n 1
+  mkdir -p "$dir"
+  launch "$EXE" "${SCENE_OPT[@]}" -sh_eps "$eps" -output "$dir" "${restart[@]}" "$@" >"$dir/log.txt" 2>&1 ||
+    { tail -n 5 "$dir/log.txt"; exit 1; }
+  tail -n 1 "$dir/log.txt"
 done
 "$SHAKER_PYTHON" "$SHAKER_ROOT/tools/sh_sweep.py" "$OUTDIR"

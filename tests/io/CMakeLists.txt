@@ -35,3 +35,8 @@ set_tests_properties(io.python PROPERTIES FIXTURES_REQUIRED io_sample LABELS uni
 # jobs/common.sh's same_options: a scan re-run into a directory of runs made with other options is refused.
 add_test(NAME io.job_options COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_job_options.py)
 set_tests_properties(io.job_options PROPERTIES LABELS unit)
+# jobs/common.sh's launch: SIGTERM to a job script stops an MD (1 rank) and a continuum (2 ranks) run with a
+# checkpoint at its next cycle, and the same command resumes (end to end through the models' mains).
+add_test(NAME io.job_signal COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_job_signal.py)
+set_tests_properties(io.job_signal PROPERTIES LABELS regression TIMEOUT 600 PROCESSORS 2
+                     ENVIRONMENT "SHAKER_BUILD=${PROJECT_BINARY_DIR}")
