@@ -13,6 +13,7 @@
 #include "core/log.hpp"
 #include "core/run_control.hpp"
 #include "io/checkpoint.hpp"
+#include "io/md_snapshot.hpp"
 #include "io/provenance.hpp"
 #include "io/series.hpp"
 #include "io/signals.hpp"
@@ -84,35 +85,11 @@ std::vector<double> Simulation::read_initial_state(const std::vector<std::uint64
 std::vector<double> Simulation::read_initial_md(std::uint64_t first, std::uint64_t count) const {
   const std::string& path = m_run.initial_md;
   const std::string where = "-cont_initial_md " + path;
-  io::H5File f = io::open_model_checkpoint(m_comm, path, "md", where);
-  const core::Config stored = io::read_config(f, m_cfg);
-  for (const char* name : {"lx", "ly"})
-    if (!stored.has(name) || stored.text(name) != m_cfg.text(name))
-      throw core::Error(where + ": written with -" + name + " " + (stored.has(name) ? stored.text(name) : "?") +
-                        ", this run has " + m_cfg.text(name));
-  // The MD's own drive (it may differ from this run's): its plate position and velocity at the snapshot.
-  core::Config md_cfg = m_cfg;
-  for (const char* name : {"areal_density", "pour_fraction", "fstar", "gamma"})
-    if (stored.has(name)) md_cfg.set(name, stored.text(name));
-  const core::Scene md = core::Scene::from_config(md_cfg);
-  const double t = f.attr_double("/checkpoint", "time");
-  const double cycles = t / md.period;
-  if (std::abs(cycles - std::round(cycles)) > 1e-9 * std::max(1.0, cycles))
-    throw core::Error(where + ": taken at t = " + std::to_string(t) + ", not at a cycle boundary (phase 0)");
-  const auto state = f.read_all<double>("/particles/state");          // x y z vx vy vz t, at each grain's last event
-  const auto riding = f.read_all<std::int64_t>("/particles/riding");  // 1: rides the plate since its t
-  f.close();
-  const double zp = md.plate_z(t), vp = md.plate_v(t);
-  std::vector<Grain> grains(riding.size());
+  const io::MdSnapshot snap = io::read_md_snapshot(m_comm, path, m_cfg, where);
+  std::vector<Grain> grains(snap.grains.size());
   for (std::size_t i = 0; i < grains.size(); ++i) {
-    const double* s = &state[7 * i];
-    const double tau = t - s[6];
-    Grain& g = grains[i];
-    if (riding[i] != 0) {  // moved with the plate since its stamp, at the plate's velocity
-      g = {s[0], s[1], s[2] - md.plate_z(s[6]), 0.0, 0.0, 0.0};
-    } else {  // free flight under g = 1
-      g = {s[0] + s[3] * tau, s[1] + s[4] * tau, s[2] + s[5] * tau - 0.5 * tau * tau - zp, s[3], s[4], s[5] - tau - vp};
-    }
+    const io::PlateFrameGrain& g = snap.grains[i];
+    grains[i] = {g.x, g.y, g.z, g.vx, g.vy, g.vz};
   }
   const auto& st = m_run.solver;
   GrainGrid grid;

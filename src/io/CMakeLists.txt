@@ -5,7 +5,8 @@ add_library(shaker_io
   series.cpp
   checkpoint.cpp
   signals.cpp
-  xdmf.cpp)
+  xdmf.cpp
+  md_snapshot.cpp)
 target_include_directories(shaker_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(shaker_io
   PUBLIC shaker_core PkgConfig::HDF5 MPI::MPI_CXX

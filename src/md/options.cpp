@@ -46,6 +46,10 @@ const core::ParamTable& param_table() {
         .real("init_height", 0, "sigma",
               "bottom of the initial packing (0: 0.05 sigma above the highest reach of the plate, 2A + sigma/2)",
               Range::nonnegative(1e4))
+        .text("initial_state", "",
+              "start from the grains of this MD checkpoint (taken at a cycle boundary, any drive, the same box and "
+              "grain count), each one's height above the plate and velocity relative to it kept: a quench or a "
+              "continuation at another Gamma or f* (empty: the loose packing)")
         .real("bin_size2", 2, "sigma", "second z_cm binning written as field zcm2 (0: none); -bin_size is the first",
               Range::nonnegative(1e4))
         .integer("profile_phases", 8, "1", "phases per cycle at which vertical profiles are accumulated",
@@ -126,6 +130,12 @@ Settings Settings::from_config(const core::Config& cfg, const core::Scene& scene
   s.init_spacing = cfg.real("md_init_spacing");
   s.init_temperature = cfg.real("md_init_temperature");
   s.init_height = cfg.real("md_init_height");
+  s.initial_state = cfg.text("md_initial_state");
+  if (!s.initial_state.empty() && plate != "sinusoidal")
+    throw core::Error(
+        "option -md_initial_state keeps the grains' state relative to the sinusoidal plate: it needs "
+        "-md_plate sinusoidal (this run has " +
+        plate + ")");
   s.bin_size2 = cfg.real("md_bin_size2");
   if (s.bin_size2 > 0) {
     const auto whole = [](double l, double b) {

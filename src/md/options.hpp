@@ -23,6 +23,7 @@ struct Settings {
   double init_spacing = 1.1;      // lattice spacing of the loose initial packing [sigma]
   double init_temperature = 0.1;  // velocity variance per component [g sigma]
   double init_height = 0;         // bottom of the packing [sigma] (0: just above the plate's top)
+  std::string initial_state;      // MD checkpoint whose grains start the run (empty: the packing)
   // Observables and output.
   double bin_size2 = 2;             // second z_cm binning [sigma] (0: none)
   int profile_phases = 8;           // phases per cycle of the vertical profiles

@@ -2,8 +2,10 @@
 // configurations rejected before anything is written.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -11,6 +13,7 @@
 
 #include "core/error.hpp"
 #include "io/h5file.hpp"
+#include "io/md_snapshot.hpp"
 #include "io/signals.hpp"
 #include "md/engine.hpp"
 #include "md/initial_state.hpp"
@@ -45,6 +48,21 @@ void expect_same(const std::vector<md::ParticleRecord>& a, const std::vector<md:
   for (std::size_t i = 0; i < a.size(); ++i)
     if (!md::same_state(a[i], b[i])) ++diff;
   EXPECT_EQ(diff, 0u) << "particles differing bit for bit";
+}
+
+using Over = std::vector<std::pair<std::string, std::string>>;
+
+// The run with options `over` (and -output `out`) is refused with an error that contains `needle`, and
+// nothing is written.
+void rejected(const std::string& out, Over over, const std::string& needle) {
+  over.push_back({"output", out});
+  try {
+    md::run(MPI_COMM_WORLD, make_config(over));
+    ADD_FAILURE() << "accepted: " << needle;
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 std::vector<double> column(const std::string& file, const std::string& name) {
@@ -256,16 +274,7 @@ TEST(MdRun, ProfilesHoldEveryParticle) {
 
 TEST(MdRun, RejectedConfigurationWritesNothing) {
   const std::string dir = testsupport::scratch_dir("md_rejected");
-  auto expect_rejected = [&](std::vector<std::pair<std::string, std::string>> over, const std::string& needle) {
-    over.push_back({"output", dir + "/out"});
-    try {
-      md::run(MPI_COMM_WORLD, make_config(over));
-      ADD_FAILURE() << "accepted: " << needle;
-    } catch (const core::Error& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
-    EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
-  };
+  const auto expect_rejected = [&](Over over, const std::string& needle) { rejected(dir + "/out", over, needle); };
   expect_rejected({{"md_plate", "none"}}, "-md_plate none");
   expect_rejected({{"md_gravity", "false"}}, "-md_gravity false");
   expect_rejected({{"md_bin_size2", "5"}}, "-md_bin_size2");
@@ -284,4 +293,61 @@ TEST(MdRun, ValidatedRunHasNoOverlapAndNoParticleBelowThePlate) {
   const md::RunResult r = md::run(MPI_COMM_WORLD, make_config(o));
   EXPECT_TRUE(r.completed);
   EXPECT_EQ(r.counters.clamped, 0u);
+}
+
+TEST(MdRun, InitialStateKeepsEachGrainRelativeToThePlate) {
+  // -md_initial_state (a quench: another run's grains at another drive). A Gamma = 1.8 run started from the
+  // grains of a Gamma = 2.2 run's checkpoint begins with every grain at the same height above its plate and
+  // the same velocity relative to it: read back at t = 0 (a run of no cycle writes its checkpoint there),
+  // x and y as the snapshot's wrapped into the box (exactly: the wrap is the only operation), z above the
+  // plate and v relative to it to 1e-12 (the plate's height, ~3.5 sigma, and speed, ~2.5, added and taken
+  // off again: a few ulp; a grain on the wrong plate or left in the lab frame is off by O(0.1-1)). Then 3
+  // cycles with every event checked (-md_validate): no overlap, no grain below the plate.
+  const std::string dir = testsupport::scratch_dir("md_initial_state");
+  auto a = small(dir + "/a");
+  a.push_back({"average_cycles", "0"});  // make_config applies the pairs in order: a later one wins
+  ASSERT_TRUE(md::run(MPI_COMM_WORLD, make_config(a)).completed);
+  const std::string ck = dir + "/a/checkpoints/md-000000004.h5";
+  auto from = [&](const std::string& out, const std::string& cycles) {
+    auto o = small(out);
+    o.push_back({"transient_cycles", cycles});
+    o.push_back({"average_cycles", "0"});
+    o.push_back({"gamma", "1.8"});
+    o.push_back({"md_initial_state", ck});
+    return o;
+  };
+  ASSERT_TRUE(md::run(MPI_COMM_WORLD, make_config(from(dir + "/b", "0"))).completed);
+  const core::Config cfg = make_config(small(dir + "/x"));
+  const io::MdSnapshot sa = io::read_md_snapshot(MPI_COMM_WORLD, ck, cfg, "a");
+  const io::MdSnapshot sb = io::read_md_snapshot(MPI_COMM_WORLD, dir + "/b/checkpoints/md-000000000.h5", cfg, "b");
+  ASSERT_EQ(sa.grains.size(), 384u);
+  ASSERT_EQ(sb.grains.size(), sa.grains.size());
+  EXPECT_EQ(sb.time, 0.0);
+  EXPECT_EQ(sb.stored.text("gamma"), "1.8");
+  double dz = 0, dv = 0;
+  std::size_t wrapped = 0;
+  for (std::size_t i = 0; i < sa.grains.size(); ++i) {
+    const io::PlateFrameGrain &p = sa.grains[i], &q = sb.grains[i];
+    EXPECT_EQ(q.x, p.x - 8 * std::floor(p.x / 8)) << i;
+    EXPECT_EQ(q.y, p.y - 8 * std::floor(p.y / 8)) << i;
+    if (q.x != p.x || q.y != p.y) ++wrapped;
+    dz = std::max(dz, std::abs(q.z - std::max(p.z, 0.5)));
+    dv = std::max({dv, std::abs(q.vx - p.vx), std::abs(q.vy - p.vy), std::abs(q.vz - p.vz)});
+  }
+  EXPECT_LE(dz, 1e-12);
+  EXPECT_LE(dv, 1e-12);
+  std::printf("initial state: %zu of %zu grains wrapped into the box, |dz| %.2g, |dv| %.2g\n", wrapped,
+              sa.grains.size(), dz, dv);
+  auto c = from(dir + "/c", "3");
+  c.push_back({"md_validate", "true"});
+  const md::RunResult r = md::run(MPI_COMM_WORLD, make_config(c));
+  EXPECT_TRUE(r.completed);
+  EXPECT_EQ(r.counters.clamped, 0u);
+
+  // Rejected before anything is written, naming what differs.
+  const auto expect_rejected = [&](Over over, const std::string& needle) { rejected(dir + "/out", over, needle); };
+  expect_rejected({{"lx", "10"}, {"ly", "8"}, {"md_initial_state", ck}}, "-lx 8");
+  expect_rejected({{"lx", "8"}, {"ly", "8"}, {"areal_density", "5"}, {"md_initial_state", ck}}, "holds 384 grains");
+  expect_rejected({{"lx", "8"}, {"ly", "8"}, {"md_plate", "static"}, {"md_initial_state", ck}}, "-md_plate sinusoidal");
+  expect_rejected({{"lx", "8"}, {"ly", "8"}, {"md_initial_state", dir + "/missing.h5"}}, "missing.h5");
 }
