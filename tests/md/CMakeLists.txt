@@ -17,3 +17,6 @@ shaker_gtest(test_md_validation SOURCES test_validation.cpp LIBS shaker_md)
 add_mpi_test(NAME md.validation NP 1 COMMAND test_md_validation LABELS validation TIMEOUT 14400)
 shaker_gtest(test_md_memory SOURCES test_memory.cpp LIBS shaker_md)
 add_mpi_test(NAME md.memory NP 1 COMMAND test_md_memory LABELS unit regression)
+# tools/md_quench.py (the band power's decay after a quench) on synthetic fields with a known rate and floor.
+add_test(NAME md.quench_tool COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_quench_tool.py)
+set_tests_properties(md.quench_tool PROPERTIES LABELS unit)

@@ -1,0 +1,75 @@
+#!/usr/bin/python3
+"""tools/md_quench.py on synthetic results files: z_cm fields holding a lattice of peaks in the (2, 0) and
+(1, 2) modes of an 84^2 box (lambda = 42 and 37.6 sigma) whose power decays at a known rate onto a floor of
+white noise, beside a lambda = 21 sigma mode (outside the band) that must not count. The fitted rate is the
+set one to 0.01 per cycle (the floor is taken off before the log, and P stays above 5x the floor in the
+fitted range, so the noise's scatter about its mean, ~0.4 of the floor for 12 modes, moves a point's log by
+less than 0.1 and the slope over 10-35 points by less than 0.01), the floor is the noise's band power to 30 % (a median of 5 samples of a sum of 12 squared
+Gaussians), and a run still far above its floor at the end is fitted to its end and reported as such."""
+import os
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+ok = True
+
+
+def expect(cond, what):
+    global ok
+    if not cond:
+        ok = False
+        print("FAIL:", what)
+
+
+def write(path, gamma, rate, cycles, noise, rng):
+    n, L = 42, 84.0
+    x = (np.arange(n) + 0.5) * L / n
+    X, Y = np.meshgrid(x, x)
+    with h5py.File(path, "w") as f:
+        f.create_group("config").attrs.update({"lx": L, "ly": L, "gamma": gamma})
+        psi2 = []
+        for c in range(1, cycles + 1):
+            a = 2.0 * np.exp(0.5 * rate * c) * (-1) ** c  # power ~ a^2: rate per cycle in log P
+            z = a * (np.cos(2 * np.pi * 2 * X / L) + np.cos(2 * np.pi * (X + 2 * Y) / L)) + 0.3 * np.cos(
+                2 * np.pi * 4 * X / L) + noise * rng.standard_normal((n, n)) + 5.0
+            d = f.create_dataset(f"fields/zcm/{c:09d}", data=z)
+            d.attrs["cycle"] = c
+            psi2.append(float(np.mean((z - z.mean()) ** 2)))
+        f.create_dataset("series/cycle", data=np.arange(1, cycles + 1, dtype=float))
+        f.create_dataset("series/psi2", data=np.array(psi2))
+
+
+rng = np.random.default_rng(7)
+with tempfile.TemporaryDirectory() as d:
+    files = []
+    for gamma, rate, cycles in ((1.6, -0.8, 30), (1.8, -0.3, 60), (2.0, +0.2, 10)):
+        p = os.path.join(d, f"q{gamma}.h5")
+        write(p, gamma, rate, cycles, 0.05, rng)
+        files.append(p)
+    csv = os.path.join(d, "q.csv")
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "md_quench.py"), *files, "--csv", csv,
+                          "--note", "synthetic"], capture_output=True, text=True)
+    print(out.stdout, out.stderr)
+    expect(out.returncode == 0, "the tool runs")
+    rows = {}
+    for line in out.stdout.splitlines():
+        w = line.split()
+        if w and w[0] in ("1.6", "1.8", "2"):
+            rows[float(w[0])] = (float(w[2]), float(w[3]), " ".join(w[6:]))
+    # Band power of the white noise: 12 modes ((+-2, 0), (0, +-2), (+-1, +-2), (+-2, +-1)) of noise^2 / (n n) each.
+    floor = 12 * 0.05 ** 2 / 42 ** 2
+    for g, rate in ((1.6, -0.8), (1.8, -0.3)):
+        expect(g in rows and abs(rows[g][1] - rate) < 0.01, f"Gamma {g}: rate {rows.get(g)} against {rate}")
+        expect(g in rows and abs(rows[g][0] / floor - 1) < 0.3, f"Gamma {g}: floor {rows.get(g)} against {floor:.3g}")
+        expect(g in rows and rows[g][2] == "yes", f"Gamma {g}: decayed to its floor")
+    expect(2.0 in rows and abs(rows[2.0][1] - 0.2) < 0.01 and rows[2.0][2].startswith("no"),
+           f"Gamma 2: growing, fitted to the end: {rows.get(2.0)}")
+    lines = open(csv).read().splitlines()
+    expect(lines[0] == "# synthetic" and lines[1] == "gamma,cycle,psi2,band_power" and len(lines) == 2 + 100,
+           "the CSV holds every sample")
+print("ok" if ok else "FAILED")
+sys.exit(0 if ok else 1)

@@ -1,0 +1,125 @@
+#!/usr/bin/python3
+"""The decay (or growth) of a pattern after a quench: runs started from a patterned state at another drive
+(shaker-md -md_initial_state, or shaker-continuum -cont_initial_state / -cont_initial_md), one per Gamma.
+
+For every results.h5 given: per sampled cycle, <psi^2> (/series/psi2) and the power of z_cm(x, y) in a band of
+wavelengths (--band, default 33-50 sigma: in the 84^2 box the modes (2, 0), (0, 2), (1, 2), (2, 1) and their
+signs, lambda = 42 and 37.6 sigma, where the f* = 0.25 layer's peaks sit), from /fields/<--field>: the sum of
+|DFT|^2 / (nx ny)^2 over those modes, i.e. the part of <psi^2> in the band. The band's rate per cycle s is the
+slope of log(P - floor) over the cycles from --from on while P stays above --above x the run's own floor (the median of
+its last --tail cycles, where they have levelled off; a run that has not, still decaying or growing, is fitted to
+its end and said so):
+s < 0 is a decaying pattern, and the Gamma where s(Gamma) crosses zero is the pattern's linear (noise-free)
+threshold.
+
+  tools/md_quench.py runs/md-quench/q-*/results.h5 [--csv F --note "..."] [--plot P.png]
+"""
+import argparse
+import os
+
+import h5py
+import numpy as np
+
+
+def band_power(f, field, band):
+    lx = float(f["config"].attrs["lx"])
+    ly = float(f["config"].attrs["ly"])
+    keys = sorted(f["fields/" + field].keys())
+    cyc, power = [], []
+    for k in keys:
+        d = f["fields/" + field + "/" + k]
+        z = d[:] - d[:].mean()
+        ny, nx = z.shape
+        F = np.fft.fft2(z) / (nx * ny)
+        kx = np.fft.fftfreq(nx, d=lx / nx)  # cycles per sigma
+        ky = np.fft.fftfreq(ny, d=ly / ny)
+        KX, KY = np.meshgrid(kx, ky)
+        kk = np.hypot(KX, KY)
+        with np.errstate(divide="ignore"):
+            lam = np.where(kk > 0, 1.0 / np.where(kk > 0, kk, 1), np.inf)
+        sel = (lam >= band[0]) & (lam <= band[1])
+        power.append(float(np.sum(np.abs(F[sel]) ** 2)))
+        cyc.append(int(d.attrs.get("cycle", int(k))))
+    return np.array(cyc), np.array(power)
+
+
+def analyse(path, field, band, start, above, tail):
+    with h5py.File(path, "r") as f:
+        gamma = float(f["config"].attrs["gamma"])
+        cyc, p = band_power(f, field, band)
+        psi2 = f["series/psi2"][:]
+        scyc = f["series/cycle"][:].astype(int)
+    use = np.nonzero(cyc >= start)[0]
+
+    def fit(idx, base=0.0):
+        return float(np.polyfit(cyc[idx], np.log(p[idx] - base), 1)[0]) if len(idx) >= 3 else float("nan")
+
+    # The floor: the median of the last `tail` samples, if the run has levelled off there (their own slope
+    # below a quarter of the decay's); else the run is fitted to its end (still decaying, or growing).
+    floor = float(np.median(p[-tail:])) if len(p) >= tail else float("nan")
+    cut = use[p[use] < above * floor] if np.isfinite(floor) else np.array([], dtype=int)
+    sel = use[use < cut[0]] if len(cut) else use
+    rate = fit(sel, floor if len(cut) else 0.0)  # the pattern's part: the floor taken off
+    reached = bool(len(cut)) and len(p) >= tail and abs(fit(np.arange(len(p) - tail, len(p)))) < 0.25 * abs(rate)
+    if not reached:
+        sel, floor = use, float("nan")
+        rate = fit(sel)
+    return dict(path=path, gamma=gamma, cycles=cyc, power=p, psi2=psi2, series_cycles=scyc, floor=floor,
+                rate=rate, fit_from=int(cyc[sel[0]]) if len(sel) else -1, fit_to=int(cyc[sel[-1]]) if len(sel) else -1,
+                reached=reached, p0=float(p[0]), psi2_end=float(np.mean(psi2[-tail:])))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("results", nargs="+")
+    ap.add_argument("--field", default="zcm")
+    ap.add_argument("--band", nargs=2, type=float, default=[33.0, 50.0], metavar=("LMIN", "LMAX"))
+    ap.add_argument("--from", dest="start", type=int, default=2, help="first cycle fitted (default 2)")
+    ap.add_argument("--above", type=float, default=5.0, help="fit while P > this x the floor (default 5)")
+    ap.add_argument("--tail", type=int, default=5, help="cycles whose median is the floor (default 5)")
+    ap.add_argument("--csv")
+    ap.add_argument("--note", default="")
+    ap.add_argument("--plot")
+    a = ap.parse_args()
+    rows = sorted((analyse(p, a.field, a.band, a.start, a.above, a.tail) for p in a.results), key=lambda r: r["gamma"])
+    print(f"band {a.band[0]:g}-{a.band[1]:g} sigma of /fields/{a.field}; rate = d log P / d cycle")
+    print("Gamma   P(cycle 1)  floor      rate/cycle  fitted cycles  <psi^2> last  decayed to floor")
+    for r in rows:
+        print(f"{r['gamma']:<7g} {r['p0']:<11.4g} {r['floor']:<10.4g} {r['rate']:<+11.3f} {r['fit_from']:>3d}-{r['fit_to']:<9d} "
+              f"{r['psi2_end']:<13.4g} {'yes' if r['reached'] else 'no (fitted to the end)'}")
+    if a.csv:
+        with open(a.csv, "w") as o:
+            for line in a.note.splitlines():
+                o.write("# " + line + "\n")
+            o.write("gamma,cycle,psi2,band_power\n")
+            for r in rows:
+                psi = dict(zip(r["series_cycles"].tolist(), r["psi2"].tolist()))
+                for c, p in zip(r["cycles"], r["power"]):
+                    o.write(f"{r['gamma']:g},{c},{psi.get(int(c), float('nan')):.6g},{p:.6g}\n")
+        print("wrote", a.csv)
+    if a.plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+        for r in rows:
+            ax[0].semilogy(r["cycles"], r["power"], "o-", ms=3, label=f"Γ = {r['gamma']:g} ({r['rate']:+.2f}/cycle)")
+            ax[0].axhline(r["floor"], lw=0.5, color=ax[0].lines[-1].get_color(), ls=":")
+        ax[0].set_xlabel("cycle after the quench")
+        ax[0].set_ylabel(f"power in λ = {a.band[0]:g}–{a.band[1]:g}σ (σ²)")
+        ax[0].legend(fontsize=8)
+        g = [r["gamma"] for r in rows]
+        s = [r["rate"] for r in rows]
+        ax[1].plot(g, s, "o-")
+        ax[1].axhline(0, color="k", lw=0.5)
+        ax[1].set_xlabel("Γ")
+        ax[1].set_ylabel("band rate per cycle")
+        fig.tight_layout()
+        fig.savefig(a.plot, dpi=110)
+        print("wrote", a.plot)
+
+
+if __name__ == "__main__":
+    main()
