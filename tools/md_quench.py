@@ -8,7 +8,8 @@ signs, lambda = 42 and 37.6 sigma, where the f* = 0.25 layer's peaks sit), from 
 |DFT|^2 / (nx ny)^2 over those modes, i.e. the part of <psi^2> in the band. The band's rate per cycle s is the
 slope of log(P - floor) over the cycles from --from on while P stays above --above x the run's own floor (the median of
 its last --tail cycles, where they have levelled off; a run that has not, still decaying or growing, is fitted to
-its end and said so):
+its end and said so; one that grew from the noise by more than 30x is fitted up to its first sample at 0.3 x its
+maximum, the exponential growth before saturation):
 s < 0 is a decaying pattern, and the Gamma where s(Gamma) crosses zero is the pattern's linear (noise-free)
 threshold.
 
@@ -61,12 +62,17 @@ def analyse(path, field, band, start, above, tail):
     sel = use[use < cut[0]] if len(cut) else use
     rate = fit(sel, floor if len(cut) else 0.0)  # the pattern's part: the floor taken off
     reached = bool(len(cut)) and len(p) >= tail and abs(fit(np.arange(len(p) - tail, len(p)))) < 0.25 * abs(rate)
+    grew = False
     if not reached:
         sel, floor = use, float("nan")
+        # A pattern growing from the noise: fitted up to the first sample at 0.3 x its saturated maximum.
+        if len(use) >= 3 and p[use].max() > 30 * p[use[0]]:
+            sat = use[p[use] >= 0.3 * p[use].max()][0]
+            sel, grew = use[use < sat], True
         rate = fit(sel)
     return dict(path=path, gamma=gamma, cycles=cyc, power=p, psi2=psi2, series_cycles=scyc, floor=floor,
                 rate=rate, fit_from=int(cyc[sel[0]]) if len(sel) else -1, fit_to=int(cyc[sel[-1]]) if len(sel) else -1,
-                reached=reached, p0=float(p[0]), psi2_end=float(np.mean(psi2[-tail:])))
+                reached=reached, grew=grew, p0=float(p[0]), psi2_end=float(np.mean(psi2[-tail:])))
 
 
 def main():
@@ -86,7 +92,7 @@ def main():
     print("Gamma   P(cycle 1)  floor      rate/cycle  fitted cycles  <psi^2> last  decayed to floor")
     for r in rows:
         print(f"{r['gamma']:<7g} {r['p0']:<11.4g} {r['floor']:<10.4g} {r['rate']:<+11.3f} {r['fit_from']:>3d}-{r['fit_to']:<9d} "
-              f"{r['psi2_end']:<13.4g} {'yes' if r['reached'] else 'no (fitted to the end)'}")
+              f"{r['psi2_end']:<13.4g} {'yes' if r['reached'] else 'grew (fitted to 0.3 x saturation)' if r['grew'] else 'no (fitted to the end)'}")
     if a.csv:
         with open(a.csv, "w") as o:
             for line in a.note.splitlines():

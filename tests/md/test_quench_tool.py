@@ -5,7 +5,8 @@ white noise, beside a lambda = 21 sigma mode (outside the band) that must not co
 set one to 0.01 per cycle (the floor is taken off before the log, and P stays above 5x the floor in the
 fitted range, so the noise's scatter about its mean, ~0.4 of the floor for 12 modes, moves a point's log by
 less than 0.1 and the slope over 10-35 points by less than 0.01), the floor is the noise's band power to 30 % (a median of 5 samples of a sum of 12 squared
-Gaussians), and a run still far above its floor at the end is fitted to its end and reported as such."""
+Gaussians), a run still far above its floor at the end is fitted to its end and reported as such, and one that grows
+from the noise to saturation (a tanh-like amplitude) is fitted over its exponential part only."""
 import os
 import subprocess
 import sys
@@ -25,7 +26,7 @@ def expect(cond, what):
         print("FAIL:", what)
 
 
-def write(path, gamma, rate, cycles, noise, rng):
+def write(path, gamma, rate, cycles, noise, rng, saturate=None, a0=2.0):
     n, L = 42, 84.0
     x = (np.arange(n) + 0.5) * L / n
     X, Y = np.meshgrid(x, x)
@@ -33,7 +34,9 @@ def write(path, gamma, rate, cycles, noise, rng):
         f.create_group("config").attrs.update({"lx": L, "ly": L, "gamma": gamma})
         psi2 = []
         for c in range(1, cycles + 1):
-            a = 2.0 * np.exp(0.5 * rate * c) * (-1) ** c  # power ~ a^2: rate per cycle in log P
+            a = a0 * np.exp(0.5 * rate * c) * (-1) ** c  # power ~ a^2: rate per cycle in log P
+            if saturate:
+                a = a / np.sqrt(1 + (a / saturate) ** 2)
             z = a * (np.cos(2 * np.pi * 2 * X / L) + np.cos(2 * np.pi * (X + 2 * Y) / L)) + 0.3 * np.cos(
                 2 * np.pi * 4 * X / L) + noise * rng.standard_normal((n, n)) + 5.0
             d = f.create_dataset(f"fields/zcm/{c:09d}", data=z)
@@ -50,6 +53,9 @@ with tempfile.TemporaryDirectory() as d:
         p = os.path.join(d, f"q{gamma}.h5")
         write(p, gamma, rate, cycles, 0.05, rng)
         files.append(p)
+    p = os.path.join(d, "grow.h5")
+    write(p, 2.2, 1.2, 25, 0.01, rng, saturate=0.3, a0=1e-3)  # saturates from cycle ~10, the noise 1e-3 below
+    files.append(p)
     csv = os.path.join(d, "q.csv")
     out = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "md_quench.py"), *files, "--csv", csv,
                           "--note", "synthetic"], capture_output=True, text=True)
@@ -58,7 +64,7 @@ with tempfile.TemporaryDirectory() as d:
     rows = {}
     for line in out.stdout.splitlines():
         w = line.split()
-        if w and w[0] in ("1.6", "1.8", "2"):
+        if w and w[0] in ("1.6", "1.8", "2", "2.2"):
             rows[float(w[0])] = (float(w[2]), float(w[3]), " ".join(w[6:]))
     # Band power of the white noise: 12 modes ((+-2, 0), (0, +-2), (+-1, +-2), (+-2, +-1)) of noise^2 / (n n) each.
     floor = 12 * 0.05 ** 2 / 42 ** 2
@@ -68,8 +74,12 @@ with tempfile.TemporaryDirectory() as d:
         expect(g in rows and rows[g][2] == "yes", f"Gamma {g}: decayed to its floor")
     expect(2.0 in rows and abs(rows[2.0][1] - 0.2) < 0.01 and rows[2.0][2].startswith("no"),
            f"Gamma 2: growing, fitted to the end: {rows.get(2.0)}")
+    # Saturation slows the growth by (1 + (a/a_s)^2)^-1 at amplitude a: below 0.3 of the maximum power the
+    # fitted rate is within 0.1 of the set one.
+    expect(2.2 in rows and abs(rows[2.2][1] - 1.2) < 0.1 and rows[2.2][2].startswith("grew"),
+           f"Gamma 2.2: growth before saturation: {rows.get(2.2)}")
     lines = open(csv).read().splitlines()
-    expect(lines[0] == "# synthetic" and lines[1] == "gamma,cycle,psi2,band_power" and len(lines) == 2 + 100,
+    expect(lines[0] == "# synthetic" and lines[1] == "gamma,cycle,psi2,band_power" and len(lines) == 2 + 125,
            "the CSV holds every sample")
 print("ok" if ok else "FAILED")
 sys.exit(0 if ok else 1)
