@@ -7,7 +7,7 @@ wavelengths (--band, default 33-50 sigma: in the 84^2 box the modes (2, 0), (0, 
 signs, lambda = 42 and 37.6 sigma, where the f* = 0.25 layer's peaks sit), from /fields/<--field>: the sum of
 |DFT|^2 / (nx ny)^2 over those modes, i.e. the part of <psi^2> in the band. The band's rate per cycle s is the
 slope of log(P - floor) over the cycles from --from on while P stays above --above x the run's own floor (the median of
-its last --tail cycles, where they have levelled off; a run that has not, still decaying or growing, is fitted to
+its last --tail cycles, where they have levelled off or lie 100x below the first fitted sample; a run that has not, still decaying or growing, is fitted to
 its end and said so; one that grew from the noise by more than 30x is fitted up to its first sample at 0.3 x its
 maximum, the exponential growth before saturation):
 s < 0 is a decaying pattern, and the Gamma where s(Gamma) crosses zero is the pattern's linear (noise-free)
@@ -56,12 +56,13 @@ def analyse(path, field, band, start, above, tail):
         return float(np.polyfit(cyc[idx], np.log(p[idx] - base), 1)[0]) if len(idx) >= 3 else float("nan")
 
     # The floor: the median of the last `tail` samples, if the run has levelled off there (their own slope
-    # below a quarter of the decay's); else the run is fitted to its end (still decaying, or growing).
+    # below a quarter of the decay's) or decayed by more than 100x; else the run is fitted to its end.
     floor = float(np.median(p[-tail:])) if len(p) >= tail else float("nan")
     cut = use[p[use] < above * floor] if np.isfinite(floor) else np.array([], dtype=int)
     sel = use[use < cut[0]] if len(cut) else use
     rate = fit(sel, floor if len(cut) else 0.0)  # the pattern's part: the floor taken off
-    reached = bool(len(cut)) and len(p) >= tail and abs(fit(np.arange(len(p) - tail, len(p)))) < 0.25 * abs(rate)
+    levelled = len(p) >= tail and abs(fit(np.arange(len(p) - tail, len(p)))) < 0.25 * abs(rate)
+    reached = bool(len(cut)) and (levelled or floor < 1e-2 * p[use[0]])
     grew = False
     if not reached:
         sel, floor = use, float("nan")
@@ -113,12 +114,12 @@ def main():
         for r in rows:
             ax[0].semilogy(r["cycles"], r["power"], "o-", ms=3, label=f"Γ = {r['gamma']:g} ({r['rate']:+.2f}/cycle)")
             ax[0].axhline(r["floor"], lw=0.5, color=ax[0].lines[-1].get_color(), ls=":")
-        ax[0].set_xlabel("cycle after the quench")
+        ax[0].set_xlabel("cycle (after the quench, or from the start)")
         ax[0].set_ylabel(f"power in λ = {a.band[0]:g}–{a.band[1]:g}σ (σ²)")
         ax[0].legend(fontsize=8)
         g = [r["gamma"] for r in rows]
         s = [r["rate"] for r in rows]
-        ax[1].plot(g, s, "o-")
+        ax[1].plot(g, s, "o")  # points only: a persisting and a decaying state need not lie on one curve
         ax[1].axhline(0, color="k", lw=0.5)
         ax[1].set_xlabel("Γ")
         ax[1].set_ylabel("band rate per cycle")
