@@ -39,8 +39,8 @@ launch() {
   fi
   return "$rc"
 }
-# The solver's processes among the descendants of PID get SIGTERM; where there are none (srun starts its
-# tasks elsewhere), PID itself.
+# The solver's processes (executables named shaker-*) among the descendants of PID get SIGTERM; where there
+# are none (srun starts its tasks elsewhere), PID itself.
 _shaker_stop_solver() {
   SHAKER_STOPPING=1
   local p found=
