@@ -78,6 +78,51 @@ struct Window {
 };
 const char* window_names[] = {"psi2", "pmax", "psi2_2", "pmax_2", "coll", "height", "injected", "dissipated"};
 
+// The loose packing of the seed (md/initial_state.hpp), folded into the z period of a box without a plate.
+InitialState packing(const core::Scene& scene, const Settings& set) {
+  const bool plate = set.engine.bottom == Bottom::plate;
+  const double z0 = set.init_height > 0 ? set.init_height : (plate ? 2 * scene.amplitude + 0.55 : 0.5);
+  InitialState s =
+      loose_packing(scene.lx, scene.ly, scene.particles, z0, set.init_temperature, scene.seed, set.init_spacing);
+  if (!plate) {  // periodic box: fold the packing's height into the z period
+    for (Vec3& r : s.r) r.z = std::fmod(r.z, set.engine.lz);
+  } else if (s.r.back().z > set.engine.lz - 1) {
+    throw core::Error("the initial packing does not fit under -ceiling; raise -ceiling or -md_init_spacing lower");
+  }
+  return s;
+}
+
+// -md_initial_state: the grains of another run's checkpoint at t = 0 of this run. Both plates are at mid height
+// moving up there (the snapshot is taken at a cycle boundary), and each grain keeps its height above the plate
+// and its velocity relative to it; x and y are wrapped into the box.
+InitialState from_snapshot(MPI_Comm comm, const core::Config& cfg, const core::Scene& scene, const Settings& set) {
+  const std::string where = "-md_initial_state " + set.initial_state;
+  const io::MdSnapshot snap = io::read_md_snapshot(comm, set.initial_state, cfg, where);
+  if (snap.grains.size() != static_cast<std::size_t>(scene.particles))
+    throw core::Error(where + ": holds " + std::to_string(snap.grains.size()) + " grains, this run has " +
+                      std::to_string(scene.particles));
+  const double zp = scene.plate_z(0.0), vp = scene.plate_v(0.0);
+  const auto wrap = [](double x, double l) {
+    const double w = x - l * std::floor(x / l);
+    return w < l ? w : 0.0;
+  };
+  InitialState s;
+  s.r.resize(snap.grains.size());
+  s.v.resize(snap.grains.size());
+  for (std::size_t i = 0; i < s.r.size(); ++i) {
+    const io::PlateFrameGrain& g = snap.grains[i];
+    // A grain resting on the plate may sit a rounding error below contact: put it on the plate.
+    s.r[i] = {wrap(g.x, scene.lx), wrap(g.y, scene.ly), std::max(g.z, 0.5) + zp};
+    s.v[i] = {g.vx, g.vy, g.vz + vp};
+    if (s.r[i].z > set.engine.lz - 0.5)
+      throw core::Error(where + ": a grain " + std::to_string(g.z) + " sigma above the plate is above -ceiling");
+  }
+  core::info(comm, "md: starting from the grains of %s (t = %.9g, Gamma %s, f* %s)", set.initial_state.c_str(),
+             snap.time, snap.stored.has("gamma") ? snap.stored.text("gamma").c_str() : "?",
+             snap.stored.has("fstar") ? snap.stored.text("fstar").c_str() : "?");
+  return s;
+}
+
 }  // namespace
 
 RunResult run(MPI_Comm comm, const core::Config& cfg) {
@@ -150,46 +195,10 @@ RunResult run(MPI_Comm comm, const core::Config& cfg) {
     engine.start(cycle_time(cycle, 0.0, T));
     series_box.emplace(io::Series::reopen(comm, rc.results_path(), samples, "md", cfg));
     core::info(comm, "md: restarted from %s at cycle %lld", info.path.c_str(), cycle);
-  } else if (!set.initial_state.empty()) {
-    // Read and checked before anything is written.
-    const std::string where = "-md_initial_state " + set.initial_state;
-    const io::MdSnapshot snap = io::read_md_snapshot(comm, set.initial_state, cfg, where);
-    if (snap.grains.size() != static_cast<std::size_t>(scene.particles))
-      throw core::Error(where + ": holds " + std::to_string(snap.grains.size()) + " grains, this run has " +
-                        std::to_string(scene.particles));
-    // This run's plate at t = 0 (mid height, moving up, like the snapshot's at its cycle boundary): each grain
-    // keeps its height above the plate and its velocity relative to it; x and y are wrapped into the box.
-    const double zp = scene.plate_z(0.0), vp = scene.plate_v(0.0);
-    std::vector<Vec3> r(snap.grains.size()), v(snap.grains.size());
-    const auto wrap = [](double x, double l) {
-      const double w = x - l * std::floor(x / l);
-      return w < l ? w : 0.0;
-    };
-    for (std::size_t i = 0; i < r.size(); ++i) {
-      const io::PlateFrameGrain& g = snap.grains[i];
-      // A grain resting on the plate may sit a rounding error below contact: put it on the plate.
-      r[i] = {wrap(g.x, scene.lx), wrap(g.y, scene.ly), std::max(g.z, 0.5) + zp};
-      v[i] = {g.vx, g.vy, g.vz + vp};
-      if (r[i].z > set.engine.lz - 0.5)
-        throw core::Error(where + ": a grain " + std::to_string(g.z) + " sigma above the plate is above -ceiling");
-    }
-    core::create_output_dir(comm, rc.output);
-    engine.set_particles(r, v, 0.0);
-    engine.start(0.0);
-    series_box.emplace(io::Series::create(comm, rc.results_path(), "md", cfg));
-    core::info(comm, "md: started from the grains of %s (t = %.9g, Gamma %s, f* %s)", set.initial_state.c_str(),
-               snap.time, snap.stored.has("gamma") ? snap.stored.text("gamma").c_str() : "?",
-               snap.stored.has("fstar") ? snap.stored.text("fstar").c_str() : "?");
   } else {
+    // A new run: its grains are made (and checked) before anything is written.
+    const InitialState s = set.initial_state.empty() ? packing(scene, set) : from_snapshot(comm, cfg, scene, set);
     core::create_output_dir(comm, rc.output);
-    const double z0 = set.init_height > 0 ? set.init_height : (plate ? 2 * scene.amplitude + 0.55 : 0.5);
-    InitialState s =
-        loose_packing(scene.lx, scene.ly, scene.particles, z0, set.init_temperature, scene.seed, set.init_spacing);
-    if (!plate) {  // periodic box: fold the packing's height into the z period
-      for (Vec3& r : s.r) r.z = std::fmod(r.z, set.engine.lz);
-    } else if (s.r.back().z > set.engine.lz - 1) {
-      throw core::Error("the initial packing does not fit under -ceiling; raise -ceiling or -md_init_spacing lower");
-    }
     engine.set_particles(s.r, s.v, 0.0);
     engine.start(0.0);
     series_box.emplace(io::Series::create(comm, rc.results_path(), "md", cfg));

@@ -279,6 +279,8 @@ TEST(MdRun, RejectedConfigurationWritesNothing) {
   expect_rejected({{"md_gravity", "false"}}, "-md_gravity false");
   expect_rejected({{"md_bin_size2", "5"}}, "-md_bin_size2");
   expect_rejected({{"lx", "3"}, {"ly", "3"}, {"bin_size", "1"}}, "-lx");
+  // Regression: the output directory was made before the packing was found not to fit.
+  expect_rejected({{"lx", "8"}, {"ly", "8"}, {"ceiling", "8"}}, "does not fit under -ceiling");
   EXPECT_THROW(make_config({{"md_rest_speed", "-1"}}), core::Error);
   EXPECT_THROW(make_config({{"md_restitution_law", "linear"}}), core::Error);
 }
