@@ -21,14 +21,8 @@ def check(d, *args):
     return p.returncode, p.stderr
 
 
-ok = True
-
-
-def expect(cond, what):
-    global ok
-    if not cond:
-        ok = False
-        print("FAIL:", what)
+sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
+from checks import expect, finish  # noqa: E402
 
 
 with tempfile.TemporaryDirectory() as d:
@@ -54,5 +48,4 @@ with tempfile.TemporaryDirectory() as d:
     rc, err = check(run, "-gamma", "-2.3")
     expect(rc == 1 and "-gamma -2.3" in err, f"a negative value is a value: {err}")
 
-print("ok" if ok else "FAILED")
-sys.exit(0 if ok else 1)
+finish()

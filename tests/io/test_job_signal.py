@@ -22,14 +22,8 @@ import time
 import h5py
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
-ok = True
-
-
-def expect(cond, what):
-    global ok
-    if not cond:
-        ok = False
-        print("FAIL:", what)
+sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
+from checks import expect, finish  # noqa: E402
 
 
 def run_job(model, outdir, ntasks, args, log):
@@ -89,5 +83,4 @@ def case(model, ntasks, args, ckpt_prefix):
 
 case("md", 1, ["-lx", "36", "-ly", "36", "-progress_interval", "0"], "md")
 case("continuum", 2, ["-progress_interval", "0"], "continuum")
-print("ok" if ok else "FAILED")
-sys.exit(0 if ok else 1)
+finish()

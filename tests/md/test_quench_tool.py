@@ -16,14 +16,8 @@ import h5py
 import numpy as np
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
-ok = True
-
-
-def expect(cond, what):
-    global ok
-    if not cond:
-        ok = False
-        print("FAIL:", what)
+sys.path.insert(0, os.path.join(ROOT, "tests", "support"))
+from checks import expect, finish  # noqa: E402
 
 
 def write(path, gamma, rate, cycles, noise, rng, saturate=None, a0=2.0):
@@ -81,5 +75,4 @@ with tempfile.TemporaryDirectory() as d:
     lines = open(csv).read().splitlines()
     expect(lines[0] == "# synthetic" and lines[1] == "gamma,cycle,psi2,band_power" and len(lines) == 2 + 125,
            "the CSV holds every sample")
-print("ok" if ok else "FAILED")
-sys.exit(0 if ok else 1)
+finish()
