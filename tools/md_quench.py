@@ -2,45 +2,42 @@
 """The decay (or growth) of a pattern after a quench: runs started from a patterned state at another drive
 (shaker-md -md_initial_state, or shaker-continuum -cont_initial_state / -cont_initial_md), one per Gamma.
 
-For every results.h5 given: per sampled cycle, <psi^2> (/series/psi2) and the power of z_cm(x, y) in a band of
-wavelengths (--band, default 33-50 sigma: in the 84^2 box the modes (2, 0), (0, 2), (1, 2), (2, 1) and their
+For every results.h5 given: per sampled cycle, <psi^2> (/series/psi2) and the power P of z_cm(x, y) in a band
+of wavelengths (--band, default 33-50 sigma: in the 84^2 box the modes (2, 0), (0, 2), (1, 2), (2, 1) and their
 signs, lambda = 42 and 37.6 sigma, where the f* = 0.25 layer's peaks sit), from /fields/<--field>: the sum of
 |DFT|^2 / (nx ny)^2 over those modes, i.e. the part of <psi^2> in the band. The band's rate per cycle s is the
-slope of log(P - floor) over the cycles from --from on while P stays above --above x the run's own floor (the median of
-its last --tail cycles, where they have levelled off or lie 100x below the first fitted sample; a run that has not, still decaying or growing, is fitted to
-its end and said so; one that grew from the noise by more than 30x is fitted up to its first sample at 0.3 x its
-maximum, the exponential growth before saturation):
-s < 0 is a decaying pattern, and the Gamma where s(Gamma) crosses zero is the pattern's linear (noise-free)
-threshold.
+slope of log(P - floor) over the cycles from --from on while P stays above --above x the run's own floor (the
+median of its last --tail cycles, where they have levelled off or lie 100x below the first fitted sample). A run
+that has not reached its floor (a persisting pattern, or one still decaying) is fitted to its end and said so; one
+that grew from the noise by more than 30x is fitted up to its first sample at 0.3 x its maximum (the exponential
+growth before saturation). s < 0 is a dying pattern, s ~ 0 a persisting one; from a saturated pattern that says
+whether it survives at that Gamma (where a bistable layer keeps it below the flat layer's threshold), not where
+the flat layer turns linearly unstable.
 
   tools/md_quench.py runs/md-quench/q-*/results.h5 [--csv F --note "..."] [--plot P.png]
 """
 import argparse
-import os
 
 import h5py
 import numpy as np
 
 
 def band_power(f, field, band):
+    """Per field sample: its cycle and the power of z_cm in the band of wavelengths [band[0], band[1]]."""
     lx = float(f["config"].attrs["lx"])
     ly = float(f["config"].attrs["ly"])
-    keys = sorted(f["fields/" + field].keys())
+    group = f["fields/" + field]
+    keys = sorted(group.keys())
+    ny, nx = group[keys[0]].shape
+    kx, ky = np.meshgrid(np.fft.fftfreq(nx, d=lx / nx), np.fft.fftfreq(ny, d=ly / ny))  # cycles per sigma
+    k = np.hypot(kx, ky)
+    sel = (k >= 1.0 / band[1]) & (k <= 1.0 / band[0])  # the mean (k = 0) is never in a finite band
     cyc, power = [], []
-    for k in keys:
-        d = f["fields/" + field + "/" + k]
-        z = d[:] - d[:].mean()
-        ny, nx = z.shape
-        F = np.fft.fft2(z) / (nx * ny)
-        kx = np.fft.fftfreq(nx, d=lx / nx)  # cycles per sigma
-        ky = np.fft.fftfreq(ny, d=ly / ny)
-        KX, KY = np.meshgrid(kx, ky)
-        kk = np.hypot(KX, KY)
-        with np.errstate(divide="ignore"):
-            lam = np.where(kk > 0, 1.0 / np.where(kk > 0, kk, 1), np.inf)
-        sel = (lam >= band[0]) & (lam <= band[1])
+    for key in keys:
+        d = group[key]
+        F = np.fft.fft2(d[:]) / (nx * ny)
         power.append(float(np.sum(np.abs(F[sel]) ** 2)))
-        cyc.append(int(d.attrs.get("cycle", int(k))))
+        cyc.append(int(d.attrs.get("cycle", int(key))))
     return np.array(cyc), np.array(power)
 
 
