@@ -20,3 +20,6 @@ add_mpi_test(NAME md.memory NP 1 COMMAND test_md_memory LABELS unit regression)
 # tools/md_quench.py (the band power's decay after a quench) on synthetic fields with a known rate and floor.
 add_test(NAME md.quench_tool COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_quench_tool.py)
 set_tests_properties(md.quench_tool PROPERTIES LABELS unit)
+# jobs/md-quench.sh end to end (grow, quench from its checkpoint, fit, skip, extend, refuse) on the demo scene.
+add_test(NAME md.quench_job COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_quench_job.py)
+set_tests_properties(md.quench_job PROPERTIES LABELS regression TIMEOUT 600)
