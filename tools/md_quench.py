@@ -7,7 +7,9 @@ of wavelengths (--band, default 33-50 sigma: in the 84^2 box the modes (2, 0), (
 signs, lambda = 42 and 37.6 sigma, where the f* = 0.25 layer's peaks sit), from /fields/<--field>: the sum of
 |DFT|^2 / (nx ny)^2 over those modes, i.e. the part of <psi^2> in the band. The band's rate per cycle s is the
 slope of log(P - floor) over the cycles from --from on while P stays above --above x the run's own floor (the
-median of its last --tail cycles, where they have levelled off or lie 100x below the first fitted sample). A run
+median of its last --tail cycles, where they have levelled off or lie 100x below the first fitted sample; or --floor,
+a band power given, e.g. a disorder-started run's at that Gamma, where the disordered layer's own fluctuations fill
+the band and wander too slowly for the tail to level off, as at f* = 0.4174 in 42^2). A run
 that has not reached its floor (a persisting pattern, or one still decaying) is fitted to its end and said so; one
 that grew from the noise by more than 30x is fitted up to its first sample at 0.3 x its maximum (the exponential
 growth before saturation). s < 0 is a dying pattern, s ~ 0 a persisting one; from a saturated pattern that says
@@ -41,11 +43,14 @@ def band_power(f, field, band):
     return np.array(cyc), np.array(power)
 
 
-def analyse(path, field, band, start, above, tail):
+def analyse(path, field, band, start, above, tail, given_floor=None):
     with h5py.File(path, "r") as f:
         gamma = float(f["config"].attrs["gamma"])
         cyc, p = band_power(f, field, band)
         psi2 = f["series/psi2"][:]
+        # P_max, the stripes' order (where a disordered layer's fluctuations share the pattern's wavelength, as at
+        # f* = 0.4174 in 42^2, the band power keeps a high floor and P_max tells stripes from disorder).
+        pmax = f["series/pmax"][:] if "series/pmax" in f else np.full(len(psi2), np.nan)
         scyc = f["series/cycle"][:].astype(int)
     use = np.nonzero(cyc >= start)[0]
 
@@ -55,11 +60,13 @@ def analyse(path, field, band, start, above, tail):
     # The floor: the median of the last `tail` samples, if the run has levelled off there (their own slope
     # below a quarter of the decay's) or decayed by more than 100x; else the run is fitted to its end.
     floor = float(np.median(p[-tail:])) if len(p) >= tail else float("nan")
+    if given_floor is not None:
+        floor = given_floor
     cut = use[p[use] < above * floor] if np.isfinite(floor) else np.array([], dtype=int)
     sel = use[use < cut[0]] if len(cut) else use
     rate = fit(sel, floor if len(cut) else 0.0)  # the pattern's part: the floor taken off
     levelled = len(p) >= tail and abs(fit(np.arange(len(p) - tail, len(p)))) < 0.25 * abs(rate)
-    reached = bool(len(cut)) and (levelled or floor < 1e-2 * p[use[0]])
+    reached = bool(len(cut)) and (levelled or floor < 1e-2 * p[use[0]] or given_floor is not None)
     grew = False
     if not reached:
         sel, floor = use, float("nan")
@@ -70,7 +77,8 @@ def analyse(path, field, band, start, above, tail):
         rate = fit(sel)
     return dict(path=path, gamma=gamma, cycles=cyc, power=p, psi2=psi2, series_cycles=scyc, floor=floor,
                 rate=rate, fit_from=int(cyc[sel[0]]) if len(sel) else -1, fit_to=int(cyc[sel[-1]]) if len(sel) else -1,
-                reached=reached, grew=grew, p0=float(p[0]), psi2_end=float(np.mean(psi2[-tail:])))
+                reached=reached, grew=grew, p0=float(p[0]), psi2_end=float(np.mean(psi2[-tail:])), pmax=pmax,
+                pmax_end=float(np.mean(pmax[-tail:])))
 
 
 def main():
@@ -81,25 +89,28 @@ def main():
     ap.add_argument("--from", dest="start", type=int, default=2, help="first cycle fitted (default 2)")
     ap.add_argument("--above", type=float, default=5.0, help="fit while P > this x the floor (default 5)")
     ap.add_argument("--tail", type=int, default=5, help="cycles whose median is the floor (default 5)")
+    ap.add_argument("--floor", type=float, help="the band power the pattern decays onto (default: each run's tail)")
     ap.add_argument("--csv")
     ap.add_argument("--note", default="")
     ap.add_argument("--plot")
     a = ap.parse_args()
-    rows = sorted((analyse(p, a.field, a.band, a.start, a.above, a.tail) for p in a.results), key=lambda r: r["gamma"])
+    rows = sorted((analyse(p, a.field, a.band, a.start, a.above, a.tail, a.floor) for p in a.results), key=lambda r: r["gamma"])
     print(f"band {a.band[0]:g}-{a.band[1]:g} sigma of /fields/{a.field}; rate = d log P / d cycle")
-    print("Gamma   P(cycle 1)  floor      rate/cycle  fitted cycles  <psi^2> last  decayed to floor")
+    print("Gamma   P(cycle 1)  floor      rate/cycle  fitted cycles  <psi^2> last  P_max last  decayed to floor")
     for r in rows:
         print(f"{r['gamma']:<7g} {r['p0']:<11.4g} {r['floor']:<10.4g} {r['rate']:<+11.3f} {r['fit_from']:>3d}-{r['fit_to']:<9d} "
-              f"{r['psi2_end']:<13.4g} {'yes' if r['reached'] else 'grew (fitted to 0.3 x saturation)' if r['grew'] else 'no (fitted to the end)'}")
+              f"{r['psi2_end']:<13.4g} {r['pmax_end']:<11.3g} {'yes' if r['reached'] else 'grew (fitted to 0.3 x saturation)' if r['grew'] else 'no (fitted to the end)'}")
     if a.csv:
         with open(a.csv, "w") as o:
             for line in a.note.splitlines():
                 o.write("# " + line + "\n")
-            o.write("gamma,cycle,psi2,band_power\n")
+            o.write("gamma,cycle,psi2,band_power,pmax\n")
             for r in rows:
                 psi = dict(zip(r["series_cycles"].tolist(), r["psi2"].tolist()))
+                pm = dict(zip(r["series_cycles"].tolist(), r["pmax"].tolist()))
                 for c, p in zip(r["cycles"], r["power"]):
-                    o.write(f"{r['gamma']:g},{c},{psi.get(int(c), float('nan')):.6g},{p:.6g}\n")
+                    o.write(f"{r['gamma']:g},{c},{psi.get(int(c), float('nan')):.6g},{p:.6g},"
+                            f"{pm.get(int(c), float('nan')):.6g}\n")
         print("wrote", a.csv)
     if a.plot:
         import matplotlib
@@ -107,13 +118,18 @@ def main():
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
 
-        fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+        fig, ax = plt.subplots(1, 3, figsize=(15, 4))
         for r in rows:
             ax[0].semilogy(r["cycles"], r["power"], "o-", ms=3, label=f"Γ = {r['gamma']:g} ({r['rate']:+.2f}/cycle)")
             ax[0].axhline(r["floor"], lw=0.5, color=ax[0].lines[-1].get_color(), ls=":")
         ax[0].set_xlabel("cycle (after the quench, or from the start)")
         ax[0].set_ylabel(f"power in λ = {a.band[0]:g}–{a.band[1]:g}σ (σ²)")
         ax[0].legend(fontsize=8)
+        for r in rows:
+            ax[2].plot(r["series_cycles"], r["pmax"], "-", lw=1, label=f"Γ = {r['gamma']:g}")
+        ax[2].set_xlabel("cycle")
+        ax[2].set_ylabel("P_max")
+        ax[2].set_ylim(0, 1)
         g = [r["gamma"] for r in rows]
         s = [r["rate"] for r in rows]
         ax[1].plot(g, s, "o")  # points only: a persisting and a decaying state need not lie on one curve

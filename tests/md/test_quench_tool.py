@@ -38,6 +38,7 @@ def write(path, gamma, rate, cycles, noise, rng, saturate=None, a0=2.0):
             psi2.append(float(np.mean((z - z.mean()) ** 2)))
         f.create_dataset("series/cycle", data=np.arange(1, cycles + 1, dtype=float))
         f.create_dataset("series/psi2", data=np.array(psi2))
+        f.create_dataset("series/pmax", data=np.full(len(psi2), 0.42))  # passed through as the last cycles' mean
 
 
 rng = np.random.default_rng(7)
@@ -59,7 +60,7 @@ with tempfile.TemporaryDirectory() as d:
     for line in out.stdout.splitlines():
         w = line.split()
         if w and w[0] in ("1.6", "1.8", "2", "2.2"):
-            rows[float(w[0])] = (float(w[2]), float(w[3]), " ".join(w[6:]))
+            rows[float(w[0])] = (float(w[2]), float(w[3]), " ".join(w[7:]), float(w[6]))
     # Band power of the white noise: 12 modes ((+-2, 0), (0, +-2), (+-1, +-2), (+-2, +-1)) of noise^2 / (n n) each.
     floor = 12 * 0.05 ** 2 / 42 ** 2
     for g, rate in ((1.6, -0.8), (1.8, -0.3)):
@@ -72,7 +73,18 @@ with tempfile.TemporaryDirectory() as d:
     # fitted rate is within 0.1 of the set one.
     expect(2.2 in rows and abs(rows[2.2][1] - 1.2) < 0.1 and rows[2.2][2].startswith("grew"),
            f"Gamma 2.2: growth before saturation: {rows.get(2.2)}")
+    expect(all(r[3] == 0.42 for r in rows.values()), f"P_max of the last cycles: {rows}")
     lines = open(csv).read().splitlines()
-    expect(lines[0] == "# synthetic" and lines[1] == "gamma,cycle,psi2,band_power" and len(lines) == 2 + 125,
+    expect(lines[0] == "# synthetic" and lines[1] == "gamma,cycle,psi2,band_power,pmax" and len(lines) == 2 + 125,
            "the CSV holds every sample")
+    # A floor given (--floor, e.g. a disorder-started run's band power): a run cut short before its tail levels off
+    # (the Gamma 1.8 decay, its first 37 cycles only: it reaches 5x the floor at cycle 35) is fitted down to 5x that
+    # floor and counted as decayed.
+    short = os.path.join(d, "short.h5")
+    write(short, 1.8, -0.3, 37, 0.05, np.random.default_rng(7))
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "md_quench.py"), short, "--floor", f"{floor:.6g}"],
+                         capture_output=True, text=True)
+    w = [line.split() for line in out.stdout.splitlines() if line.startswith("1.8")]
+    expect(out.returncode == 0 and len(w) == 1 and abs(float(w[0][3]) + 0.3) < 0.01 and w[0][7] == "yes",
+           f"with --floor: {out.stdout} {out.stderr}")
 finish()
