@@ -13,3 +13,6 @@ add_mpi_test(NAME pattern.baseline NP 1 COMMAND test_pattern_baseline LABELS ver
 # tools/dispersion.py (the paper's dispersion measure) on synthetic runs with known answers.
 add_test(NAME pattern.dispersion_tool COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_dispersion_tool.py)
 set_tests_properties(pattern.dispersion_tool PROPERTIES LABELS unit)
+# tools/pmax_histogram.py (P_max distribution, bimodality, switches) on synthetic telegraph and Gaussian series.
+add_test(NAME pattern.pmax_histogram COMMAND ${SHAKER_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_pmax_histogram.py)
+set_tests_properties(pattern.pmax_histogram PROPERTIES LABELS unit)
