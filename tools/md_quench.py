@@ -12,7 +12,9 @@ a band power given, e.g. a disorder-started run's at that Gamma, where the disor
 the band and wander too slowly for the tail to level off, as at f* = 0.4174 in 42^2). A run
 that has not reached its floor (a persisting pattern, or one still decaying) is fitted to its end and said so; one
 that grew from the noise by more than 30x is fitted up to its first sample at 0.3 x its maximum (the exponential
-growth before saturation). s < 0 is a dying pattern, s ~ 0 a persisting one; from a saturated pattern that says
+growth before saturation). Two fitted cycles are enough for a slope (a pattern gone within a few cycles); one
+already within --above x its floor at the first fitted cycle has no rate and is reported as gone before it. P_max
+(/series/pmax), the stripes' order, is listed beside the band power. s < 0 is a dying pattern, s ~ 0 a persisting one; from a saturated pattern that says
 whether it survives at that Gamma (where a bistable layer keeps it below the flat layer's threshold), not where
 the flat layer turns linearly unstable.
 
@@ -55,7 +57,7 @@ def analyse(path, field, band, start, above, tail, given_floor=None):
     use = np.nonzero(cyc >= start)[0]
 
     def fit(idx, base=0.0):
-        return float(np.polyfit(cyc[idx], np.log(p[idx] - base), 1)[0]) if len(idx) >= 3 else float("nan")
+        return float(np.polyfit(cyc[idx], np.log(p[idx] - base), 1)[0]) if len(idx) >= 2 else float("nan")
 
     # The floor: the median of the last `tail` samples, if the run has levelled off there (their own slope
     # below a quarter of the decay's) or decayed by more than 100x; else the run is fitted to its end.
@@ -67,6 +69,9 @@ def analyse(path, field, band, start, above, tail, given_floor=None):
     rate = fit(sel, floor if len(cut) else 0.0)  # the pattern's part: the floor taken off
     levelled = len(p) >= tail and abs(fit(np.arange(len(p) - tail, len(p)))) < 0.25 * abs(rate)
     reached = bool(len(cut)) and (levelled or floor < 1e-2 * p[use[0]] or given_floor is not None)
+    # Already within 5x the tail's level at the first fitted cycle: the pattern went before --from (no rate).
+    early = bool(len(cut)) and cut[0] == use[0] and p[0] > 30 * floor
+    reached = reached or early
     grew = False
     if not reached:
         sel, floor = use, float("nan")
@@ -77,7 +82,7 @@ def analyse(path, field, band, start, above, tail, given_floor=None):
         rate = fit(sel)
     return dict(path=path, gamma=gamma, cycles=cyc, power=p, psi2=psi2, series_cycles=scyc, floor=floor,
                 rate=rate, fit_from=int(cyc[sel[0]]) if len(sel) else -1, fit_to=int(cyc[sel[-1]]) if len(sel) else -1,
-                reached=reached, grew=grew, p0=float(p[0]), psi2_end=float(np.mean(psi2[-tail:])), pmax=pmax,
+                reached=reached, grew=grew, early=early, p0=float(p[0]), psi2_end=float(np.mean(psi2[-tail:])), pmax=pmax,
                 pmax_end=float(np.mean(pmax[-tail:])))
 
 
@@ -89,17 +94,23 @@ def main():
     ap.add_argument("--from", dest="start", type=int, default=2, help="first cycle fitted (default 2)")
     ap.add_argument("--above", type=float, default=5.0, help="fit while P > this x the floor (default 5)")
     ap.add_argument("--tail", type=int, default=5, help="cycles whose median is the floor (default 5)")
-    ap.add_argument("--floor", type=float, help="the band power the pattern decays onto (default: each run's tail)")
+    ap.add_argument("--floor", nargs="+", help="the band power the pattern decays onto: one value for every run, or "
+                    "one per run in the order given ('tail': that run's own tail; default: every run's own tail)")
     ap.add_argument("--csv")
     ap.add_argument("--note", default="")
     ap.add_argument("--plot")
     a = ap.parse_args()
-    rows = sorted((analyse(p, a.field, a.band, a.start, a.above, a.tail, a.floor) for p in a.results), key=lambda r: r["gamma"])
+    floors = a.floor or ["tail"]
+    if len(floors) not in (1, len(a.results)):
+        ap.error(f"--floor: {len(floors)} values for {len(a.results)} runs (give one, or one per run)")
+    floors = [None if v == "tail" else float(v) for v in (floors * len(a.results) if len(floors) == 1 else floors)]
+    rows = sorted((analyse(p, a.field, a.band, a.start, a.above, a.tail, fl) for p, fl in zip(a.results, floors)),
+                  key=lambda r: r["gamma"])
     print(f"band {a.band[0]:g}-{a.band[1]:g} sigma of /fields/{a.field}; rate = d log P / d cycle")
     print("Gamma   P(cycle 1)  floor      rate/cycle  fitted cycles  <psi^2> last  P_max last  decayed to floor")
     for r in rows:
         print(f"{r['gamma']:<7g} {r['p0']:<11.4g} {r['floor']:<10.4g} {r['rate']:<+11.3f} {r['fit_from']:>3d}-{r['fit_to']:<9d} "
-              f"{r['psi2_end']:<13.4g} {r['pmax_end']:<11.3g} {'yes' if r['reached'] else 'grew (fitted to 0.3 x saturation)' if r['grew'] else 'no (fitted to the end)'}")
+              f"{r['psi2_end']:<13.4g} {r['pmax_end']:<11.3g} {'before cycle ' + str(int(r['cycles'][0]) + 1) + ' (no rate)' if r['early'] else 'yes' if r['reached'] else 'grew (fitted to 0.3 x saturation)' if r['grew'] else 'no (fitted to the end)'}")
     if a.csv:
         with open(a.csv, "w") as o:
             for line in a.note.splitlines():

@@ -63,6 +63,8 @@ def analyse(path, skip, bins):
         keys = ("sh_eps", "sh_noise") if "sh_eps" in c else ("gamma", "fstar")  # SH: its scene's Gamma is unused
         label = {k: c[k] for k in keys if k in c}
     x = pm[skip:]
+    if len(x) < 4:
+        raise SystemExit(f"pmax_histogram: {path} has {len(pm)} samples; --skip {skip} leaves {len(x)} (4 needed)")
     h, _ = np.histogram(x, bins=bins, range=(0.0, 1.0))
     lo, hi = two_means(x)
     return dict(path=path, label=label, n=len(x), mean=float(x.mean()), std=float(x.std()), hist=h / len(x),
@@ -75,6 +77,7 @@ def main(argv=None):
     ap.add_argument("--skip", type=int, default=0, help="samples left out at the start (default 0)")
     ap.add_argument("--bins", type=int, default=10)
     ap.add_argument("--csv")
+    ap.add_argument("--note", default="", help="comment lines at the head of the CSV")
     a = ap.parse_args(argv)
     rows = [analyse(p, a.skip, a.bins) for p in a.results]
     for r in rows:
@@ -86,6 +89,8 @@ def main(argv=None):
         print("  histogram: " + " ".join(f"{v:.2f}" for v in r["hist"]))
     if a.csv:
         with open(a.csv, "w") as o:
+            for line in a.note.splitlines():
+                o.write("# " + line + "\n")
             o.write("path,label,samples,mean,std,bimodality,low,high,switches," +
                     ",".join(f"h{i}" for i in range(a.bins)) + "\n")
             for r in rows:

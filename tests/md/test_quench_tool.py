@@ -87,4 +87,26 @@ with tempfile.TemporaryDirectory() as d:
     w = [line.split() for line in out.stdout.splitlines() if line.startswith("1.8")]
     expect(out.returncode == 0 and len(w) == 1 and abs(float(w[0][3]) + 0.3) < 0.01 and w[0][7] == "yes",
            f"with --floor: {out.stdout} {out.stderr}")
+    # One floor per run ("tail": the run's own), and a count that matches neither one nor the runs refused.
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "md_quench.py"), files[1], short, "--floor", "tail",
+                          f"{floor:.6g}"], capture_output=True, text=True)
+    w = [line.split() for line in out.stdout.splitlines() if line.startswith("1.8")]
+    expect(out.returncode == 0 and len(w) == 2 and all(abs(float(x[3]) + 0.3) < 0.01 and x[7] == "yes" for x in w),
+           f"per-run floors: {out.stdout} {out.stderr}")
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "md_quench.py"), files[1], short, files[0],
+                          "--floor", "tail", "1e-5"], capture_output=True, text=True)
+    expect(out.returncode != 0 and "--floor" in out.stderr, f"two floors for three runs refused: {out.stderr}")
+    # A fast decay, within 5x the floor by cycle 4 (rate -3: two fitted cycles, 2 and 3, the pattern still
+    # 1e2-1e4 x the floor there, so the two-point slope is the set rate to 0.05), and one gone before the
+    # first fitted cycle (rate -8: at cycle 2 already below the floor): no rate, said so.
+    fast, gone = os.path.join(d, "fast.h5"), os.path.join(d, "gone.h5")
+    write(fast, 1.7, -3.0, 30, 0.05, np.random.default_rng(11))
+    write(gone, 1.6, -8.0, 30, 0.05, np.random.default_rng(12))
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "md_quench.py"), fast, gone],
+                         capture_output=True, text=True)
+    w = {line.split()[0]: line.split() for line in out.stdout.splitlines() if line[:3] in ("1.7", "1.6")}
+    expect("1.7" in w and abs(float(w["1.7"][3]) + 3.0) < 0.05 and w["1.7"][4] == "2-3" and w["1.7"][7] == "yes",
+           f"a fast decay fitted over two cycles: {w.get('1.7')}")
+    expect("1.6" in w and np.isnan(float(w["1.6"][3])) and " ".join(w["1.6"][7:]) == "before cycle 2 (no rate)",
+           f"a pattern gone before the first fitted cycle: {w.get('1.6')}")
 finish()

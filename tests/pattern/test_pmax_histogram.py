@@ -52,9 +52,11 @@ with tempfile.TemporaryDirectory() as d:
     expect(n / (g["switches"] + 1) < 10, f"Gaussian: mean residence {n / (g['switches'] + 1):.1f} samples")
     expect(g["label"] == {"sh_eps": 0.13, "sh_noise": 0.034}, f"an SH run is labelled by eps and F: {g['label']}")
     csv = os.path.join(d, "h.csv")
-    out = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "pmax_histogram.py"), tp, gp, "--csv", csv],
+    out = subprocess.run([sys.executable, os.path.join(ROOT, "tools", "pmax_histogram.py"), tp, gp, "--csv", csv,
+                          "--note", "synthetic"],
                          capture_output=True, text=True)
     expect(out.returncode == 0, f"the tool runs: {out.stderr}")
     lines = open(csv).read().splitlines()
-    expect(len(lines) == 3 and lines[0].startswith("path,label,samples"), "the CSV has a row per run")
+    expect(len(lines) == 4 and lines[0] == "# synthetic" and lines[1].startswith("path,label,samples"),
+           "the CSV has its note and a row per run")
 finish()
