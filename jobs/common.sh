@@ -23,6 +23,9 @@ fi
 # run, and the same command resumes. Signalled itself, mpiexec passes SIGTERM on but kills its ranks a
 # second later (Open MPI's odls_base_sigkill_timeout), before a cycle of a large scene can end: signal the
 # script, not mpiexec. Under SLURM srun is signalled (sbatch --signal) and forwards to the tasks itself.
+# The script's own stderr, saved before any run's output is redirected into its log: a scan script's stop message
+# goes there too, so that the user who pressed Ctrl-C sees it at the terminal, not only in the run's log.txt.
+exec {SHAKER_SCRIPT_STDERR}>&2
 launch() {
   "${LAUNCH[@]}" "$@" &
   local pid=$! rc=0
@@ -34,7 +37,9 @@ launch() {
   done
   trap - TERM INT
   if [ -n "$SHAKER_STOPPING" ]; then
-    echo "jobs: stopped by a signal (the solver wrote a checkpoint; the same command resumes)" >&2
+    local msg="jobs: stopped by a signal (the solver wrote a checkpoint; the same command resumes)"
+    echo "$msg" >&2
+    [ "/proc/self/fd/2" -ef "/proc/self/fd/$SHAKER_SCRIPT_STDERR" ] || echo "$msg" >&"$SHAKER_SCRIPT_STDERR"
     exit 143
   fi
   return "$rc"

@@ -4,13 +4,17 @@ growth run's last checkpoint (the path stored in each run's configuration as -md
 quench's), fits them (quench.csv: every sampled cycle of every Gamma, quench.png), skips finished runs when run
 again (no run started, the results untouched), extends them from their last checkpoint when CYCLES grows (the
 stored -md_initial_state passed again, so the restart is not refused as another configuration, and the series
-continues without a repeated cycle), and refuses a re-run with other options into the same OUTDIR, or FROM with
-GROW, before it runs anything."""
+continues without a repeated cycle), refuses a re-run with other options into the same OUTDIR, or FROM with
+GROW, before it runs anything, and, stopped by SIGTERM, says so on its own output (the runs' output goes to their
+log.txt)."""
 import csv
 import os
+import re
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 
 import h5py
 
@@ -83,4 +87,24 @@ with tempfile.TemporaryDirectory() as d:
     rc, log = job(os.path.join(d, "from"), GROW="", FROM=ckpt, GAMMAS="1.8", CYCLES="2")
     expect(rc == 0 and os.path.isfile(os.path.join(d, "from", "q-1.8", "results.h5")) and
            not any(n.startswith("grow") for n in os.listdir(os.path.join(d, "from"))), f"FROM alone starts the quench from it:\n{log}")
+
+    # A SIGTERM to the script during a quench: the run checkpoints and the script exits with 143, saying so on its
+    # own output (not only in the run's log.txt, where the run's output goes); the same command then resumes.
+    sig = os.path.join(d, "sig")
+    e = dict(os.environ, SCENE=os.path.join(ROOT, "scenes", "demo-small.yaml"), OUTDIR=sig, FROM=ckpt,
+             GAMMAS="1.9", CYCLES="400", BAND="4 12", CHECKPOINT_EVERY="100")
+    p = subprocess.Popen(["bash", SCRIPT], env=e, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                         start_new_session=True)
+    runlog = os.path.join(sig, "q-1.9", "log.txt")
+    deadline = time.time() + 120
+    while time.time() < deadline and p.poll() is None:
+        if os.path.exists(runlog) and re.search(r"cycle \d+/400", open(runlog).read()):
+            break
+        time.sleep(0.05)
+    p.send_signal(signal.SIGTERM)
+    out_sig = p.communicate(timeout=120)[0]
+    expect(p.returncode == 143 and "stopped by a signal" in out_sig,
+           f"the stopped script says so (rc {p.returncode}):\n{out_sig}")
+    cks = os.listdir(os.path.join(sig, "q-1.9", "checkpoints"))
+    expect(bool(cks), "the stopped quench wrote a checkpoint")
 finish()
