@@ -49,7 +49,7 @@ for g in $GAMMAS; do
   dir="$OUTDIR/q-$g"
   dirs+=("$dir")
   mkdir -p "$dir"
-  same_options "$dir" "${SCENE_OPT[@]}" -gamma "$g" ${OPTS:-} || exit 1
+  same_options "$dir" "${SCENE_OPT[@]}" -gamma "$g" -md_initial_state "$from" ${OPTS:-} || exit 1
   if run_finished "$dir" "" "$CYCLES"; then continue; fi
   resume_from "$dir"  # a resumed run continues its own grains (-md_initial_state is stored, so it is passed again)
   echo "md quench: Gamma = $g from $from -> $dir"

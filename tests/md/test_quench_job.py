@@ -4,7 +4,7 @@ growth run's last checkpoint (the path stored in each run's configuration as -md
 quench's), fits them (quench.csv: every sampled cycle of every Gamma, quench.png), skips finished runs when run
 again (no run started, the results untouched), extends them from their last checkpoint when CYCLES grows (the
 stored -md_initial_state passed again, so the restart is not refused as another configuration, and the series
-continues without a repeated cycle), refuses a re-run with other options into the same OUTDIR, or FROM with
+continues without a repeated cycle), refuses a re-run with other options or from another state into the same OUTDIR, or FROM with
 GROW, before it runs anything, and, stopped by SIGTERM, says so on its own output (the runs' output goes to their
 log.txt)."""
 import csv
@@ -82,6 +82,10 @@ with tempfile.TemporaryDirectory() as d:
     # Other options into the same OUTDIR, and FROM with GROW: refused before anything runs.
     rc, log = job(out, OPTS="-seed 7")
     expect(rc == 1 and "-seed 7" in log, f"a re-run with another seed is refused, naming it (rc {rc}):\n{log}")
+    other = os.path.join(out, "grow-2.2", "checkpoints", "md-000000002.h5")
+    rc, log = job(out, GROW="", FROM=other)
+    expect(rc == 1 and "-md_initial_state" in log, f"quenches from another state into the same OUTDIR are refused "
+           f"(rc {rc}):\n{log}")
     rc, log = job(os.path.join(d, "other"), FROM=ckpt)
     expect(rc == 2 and "FROM or GROW" in log, f"FROM with GROW is refused (rc {rc}):\n{log}")
     rc, log = job(os.path.join(d, "from"), GROW="", FROM=ckpt, GAMMAS="1.8", CYCLES="2")
