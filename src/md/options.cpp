@@ -50,6 +50,12 @@ const core::ParamTable& param_table() {
               "start from the grains of this MD checkpoint (taken at a cycle boundary, any drive, the same box and "
               "grain count), each one's height above the plate and velocity relative to it kept: a quench or a "
               "continuation at another Gamma or f* (empty: the loose packing)")
+        .real("initial_kick", 0, "sqrt(g sigma)",
+              "with -md_initial_state: add V cos(2 pi m x/lx) to every grain's vertical velocity at t = 0, a seeded "
+              "mode of the layer's height (m: -md_initial_kick_mode; 0: none)",
+              Range::nonnegative(100))
+        .integer("initial_kick_mode", 2, "1", "m of -md_initial_kick (wavelength lx/m along x)",
+                 Range::closed(1, 1 << 15))
         .real("bin_size2", 2, "sigma", "second z_cm binning written as field zcm2 (0: none); -bin_size is the first",
               Range::nonnegative(1e4))
         .integer("profile_phases", 8, "1", "phases per cycle at which vertical profiles are accumulated",
@@ -136,6 +142,10 @@ Settings Settings::from_config(const core::Config& cfg, const core::Scene& scene
         "option -md_initial_state keeps the grains' state relative to the sinusoidal plate: it needs "
         "-md_plate sinusoidal (this run has " +
         plate + ")");
+  s.initial_kick = cfg.real("md_initial_kick");
+  s.initial_kick_mode = static_cast<int>(cfg.integer("md_initial_kick_mode"));
+  if (s.initial_kick > 0 && s.initial_state.empty())
+    throw core::Error("option -md_initial_kick seeds a mode on a continued state: it needs -md_initial_state");
   s.bin_size2 = cfg.real("md_bin_size2");
   if (s.bin_size2 > 0) {
     const auto whole = [](double l, double b) {

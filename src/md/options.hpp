@@ -24,6 +24,8 @@ struct Settings {
   double init_temperature = 0.1;  // velocity variance per component [g sigma]
   double init_height = 0;         // bottom of the packing [sigma] (0: just above the plate's top)
   std::string initial_state;      // MD checkpoint whose grains start the run (empty: the packing)
+  double initial_kick = 0;        // with initial_state: V of the added vertical velocity V cos(2 pi m x/lx)
+  int initial_kick_mode = 2;      // m of that kick
   // Observables and output.
   double bin_size2 = 2;             // second z_cm binning [sigma] (0: none)
   int profile_phases = 8;           // phases per cycle of the vertical profiles

@@ -11,6 +11,7 @@
 #include "core/memory.hpp"
 #include "core/run_control.hpp"
 #include "core/scene.hpp"
+#include "core/units.hpp"
 #include "core/version.hpp"
 #include "io/checkpoint.hpp"
 #include "io/md_snapshot.hpp"
@@ -94,7 +95,9 @@ InitialState packing(const core::Scene& scene, const Settings& set) {
 
 // -md_initial_state: the grains of another run's checkpoint at t = 0 of this run. Both plates are at mid height
 // moving up there (the snapshot is taken at a cycle boundary), and each grain keeps its height above the plate
-// and its velocity relative to it; x and y are wrapped into the box.
+// and its velocity relative to it; x and y are wrapped into the box. -md_initial_kick then adds V cos(k x) to the
+// vertical velocities: the layer takes off from the plate with that mode in its height, of an amplitude set by V
+// (a small pattern seeded on a disordered state, whose growth or decay measures its linear threshold).
 InitialState from_snapshot(MPI_Comm comm, const core::Config& cfg, const core::Scene& scene, const Settings& set) {
   const std::string where = "-md_initial_state " + set.initial_state;
   const io::MdSnapshot snap = io::read_md_snapshot(comm, set.initial_state, cfg, where);
@@ -114,6 +117,8 @@ InitialState from_snapshot(MPI_Comm comm, const core::Config& cfg, const core::S
     // A grain resting on the plate may sit a rounding error below contact: put it on the plate.
     s.r[i] = {wrap(g.x, scene.lx), wrap(g.y, scene.ly), std::max(g.z, 0.5) + zp};
     s.v[i] = {g.vx, g.vy, g.vz + vp};
+    if (set.initial_kick > 0)  // -md_initial_kick: a seeded mode of the layer's vertical motion
+      s.v[i].z += set.initial_kick * std::cos(2 * core::pi * set.initial_kick_mode * s.r[i].x / scene.lx);
     if (s.r[i].z > set.engine.lz - 0.5)
       throw core::Error(where + ": a grain " + std::to_string(g.z) + " sigma above the plate is above -ceiling");
   }

@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
@@ -346,10 +347,29 @@ TEST(MdRun, InitialStateKeepsEachGrainRelativeToThePlate) {
   EXPECT_TRUE(r.completed);
   EXPECT_EQ(r.counters.clamped, 0u);
 
+  // -md_initial_kick V with mode m adds V cos(2 pi m x/lx) to each grain's vertical velocity at t = 0 and
+  // changes nothing else (to 1e-12, as above; a kick of the wrong mode, sign or phase is off by O(V) = 0.3).
+  auto k = from(dir + "/k", "0");
+  k.push_back({"md_initial_kick", "0.3"});
+  k.push_back({"md_initial_kick_mode", "1"});
+  ASSERT_TRUE(md::run(MPI_COMM_WORLD, make_config(k)).completed);
+  const io::MdSnapshot sk = io::read_md_snapshot(MPI_COMM_WORLD, dir + "/k/checkpoints/md-000000000.h5", cfg, "k");
+  ASSERT_EQ(sk.grains.size(), sb.grains.size());
+  double dkick = 0, dother = 0;
+  for (std::size_t i = 0; i < sk.grains.size(); ++i) {
+    const io::PlateFrameGrain &p = sb.grains[i], &q = sk.grains[i];
+    dkick = std::max(dkick, std::abs(q.vz - p.vz - 0.3 * std::cos(2 * std::numbers::pi * q.x / 8)));
+    dother = std::max({dother, std::abs(q.x - p.x), std::abs(q.y - p.y), std::abs(q.z - p.z), std::abs(q.vx - p.vx),
+                       std::abs(q.vy - p.vy)});
+  }
+  EXPECT_LE(dkick, 1e-12);
+  EXPECT_EQ(dother, 0.0);
+
   // Rejected before anything is written, naming what differs.
   const auto expect_rejected = [&](Over over, const std::string& needle) { rejected(dir + "/out", over, needle); };
   expect_rejected({{"lx", "10"}, {"ly", "8"}, {"md_initial_state", ck}}, "-lx 8");
   expect_rejected({{"lx", "8"}, {"ly", "8"}, {"areal_density", "5"}, {"md_initial_state", ck}}, "holds 384 grains");
   expect_rejected({{"lx", "8"}, {"ly", "8"}, {"md_plate", "static"}, {"md_initial_state", ck}}, "-md_plate sinusoidal");
   expect_rejected({{"lx", "8"}, {"ly", "8"}, {"md_initial_state", dir + "/missing.h5"}}, "missing.h5");
+  expect_rejected({{"lx", "8"}, {"ly", "8"}, {"md_initial_kick", "0.3"}}, "-md_initial_kick");
 }
