@@ -69,7 +69,7 @@ def analyse(path, field, band, start, above, tail, given_floor=None):
     rate = fit(sel, floor if len(cut) else 0.0)  # the pattern's part: the floor taken off
     levelled = len(p) >= tail and abs(fit(np.arange(len(p) - tail, len(p)))) < 0.25 * abs(rate)
     reached = bool(len(cut)) and (levelled or floor < 1e-2 * p[use[0]] or given_floor is not None)
-    # Already within 5x the tail's level at the first fitted cycle: the pattern went before --from (no rate).
+    # Already within --above x the tail's level at the first fitted cycle: the pattern went before it (no rate).
     early = bool(len(cut)) and cut[0] == use[0] and p[0] > 30 * floor
     reached = reached or early
     grew = False
@@ -82,7 +82,7 @@ def analyse(path, field, band, start, above, tail, given_floor=None):
         rate = fit(sel)
     return dict(path=path, gamma=gamma, cycles=cyc, power=p, psi2=psi2, series_cycles=scyc, floor=floor,
                 rate=rate, fit_from=int(cyc[sel[0]]) if len(sel) else -1, fit_to=int(cyc[sel[-1]]) if len(sel) else -1,
-                reached=reached, grew=grew, early=early, p0=float(p[0]), psi2_end=float(np.mean(psi2[-tail:])), pmax=pmax,
+                reached=reached, grew=grew, early=early, first=int(cyc[use[0]]) if len(use) else -1, p0=float(p[0]), psi2_end=float(np.mean(psi2[-tail:])), pmax=pmax,
                 pmax_end=float(np.mean(pmax[-tail:])))
 
 
@@ -110,7 +110,7 @@ def main():
     print("Gamma   P(cycle 1)  floor      rate/cycle  fitted cycles  <psi^2> last  P_max last  decayed to floor")
     for r in rows:
         print(f"{r['gamma']:<7g} {r['p0']:<11.4g} {r['floor']:<10.4g} {r['rate']:<+11.3f} {r['fit_from']:>3d}-{r['fit_to']:<9d} "
-              f"{r['psi2_end']:<13.4g} {r['pmax_end']:<11.3g} {'before cycle ' + str(int(r['cycles'][0]) + 1) + ' (no rate)' if r['early'] else 'yes' if r['reached'] else 'grew (fitted to 0.3 x saturation)' if r['grew'] else 'no (fitted to the end)'}")
+              f"{r['psi2_end']:<13.4g} {r['pmax_end']:<11.3g} {'before cycle ' + str(r['first']) + ' (no rate)' if r['early'] else 'yes' if r['reached'] else 'grew (fitted to 0.3 x saturation)' if r['grew'] else 'no (fitted to the end)'}")
     if a.csv:
         with open(a.csv, "w") as o:
             for line in a.note.splitlines():

@@ -97,7 +97,7 @@ InitialState packing(const core::Scene& scene, const Settings& set) {
 // moving up there (the snapshot is taken at a cycle boundary), and each grain keeps its height above the plate
 // and its velocity relative to it; x and y are wrapped into the box. -md_initial_kick then adds V cos(k x) to the
 // vertical velocities: the layer takes off from the plate with that mode in its height, of an amplitude set by V
-// (a small pattern seeded on a disordered state, whose growth or decay measures its linear threshold).
+// (a pattern seeded on a disordered state: whether it grows or dies, from which amplitude; docs/md.md).
 InitialState from_snapshot(MPI_Comm comm, const core::Config& cfg, const core::Scene& scene, const Settings& set) {
   const std::string where = "-md_initial_state " + set.initial_state;
   const io::MdSnapshot snap = io::read_md_snapshot(comm, set.initial_state, cfg, where);
