@@ -59,19 +59,19 @@ def analyse(path, field, band, start, above, tail, given_floor=None):
     def fit(idx, base=0.0):
         return float(np.polyfit(cyc[idx], np.log(p[idx] - base), 1)[0]) if len(idx) >= 2 else float("nan")
 
-    # The floor: the median of the last `tail` samples, if the run has levelled off there (their own slope
-    # below a quarter of the decay's) or decayed by more than 100x; else the run is fitted to its end.
-    floor = float(np.median(p[-tail:])) if len(p) >= tail else float("nan")
+    # The floor: the one given, or the median of the last `tail` samples if the run has levelled off there (their
+    # own slope below a quarter of the decay's) or decayed by more than 100x; else the run is fitted to its end.
     if given_floor is not None:
         floor = given_floor
+    else:
+        floor = float(np.median(p[-tail:])) if len(p) >= tail else float("nan")
     cut = use[p[use] < above * floor] if np.isfinite(floor) else np.array([], dtype=int)
     sel = use[use < cut[0]] if len(cut) else use
     rate = fit(sel, floor if len(cut) else 0.0)  # the pattern's part: the floor taken off
     levelled = len(p) >= tail and abs(fit(np.arange(len(p) - tail, len(p)))) < 0.25 * abs(rate)
-    reached = bool(len(cut)) and (levelled or floor < 1e-2 * p[use[0]] or given_floor is not None)
-    # Already within --above x the tail's level at the first fitted cycle: the pattern went before it (no rate).
+    # Already within --above x the floor at the first fitted cycle: the pattern went before it (no rate).
     early = bool(len(cut)) and cut[0] == use[0] and p[0] > 30 * floor
-    reached = reached or early
+    reached = bool(len(cut)) and (given_floor is not None or early or levelled or floor < 1e-2 * p[use[0]])
     grew = False
     if not reached:
         sel, floor = use, float("nan")
@@ -82,8 +82,8 @@ def analyse(path, field, band, start, above, tail, given_floor=None):
         rate = fit(sel)
     return dict(path=path, gamma=gamma, cycles=cyc, power=p, psi2=psi2, series_cycles=scyc, floor=floor,
                 rate=rate, fit_from=int(cyc[sel[0]]) if len(sel) else -1, fit_to=int(cyc[sel[-1]]) if len(sel) else -1,
-                reached=reached, grew=grew, early=early, first=int(cyc[use[0]]) if len(use) else -1, p0=float(p[0]), psi2_end=float(np.mean(psi2[-tail:])), pmax=pmax,
-                pmax_end=float(np.mean(pmax[-tail:])))
+                reached=reached, grew=grew, early=early, first=int(cyc[use[0]]) if len(use) else -1,
+                p0=float(p[0]), psi2_end=float(np.mean(psi2[-tail:])), pmax=pmax, pmax_end=float(np.mean(pmax[-tail:])))
 
 
 def main():

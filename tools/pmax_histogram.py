@@ -6,11 +6,10 @@ bimodality coefficient above 5/9) from one that wanders about a single state (on
 For each results.h5 given: the samples from --skip on (SH: rows of sample_every steps; MD, continuum: cycles),
 their mean and standard deviation, the histogram in --bins bins on [0, 1], Sarle's bimodality coefficient
 b = (g^2 + 1) / (k + 3 (n - 1)^2 / ((n - 2)(n - 3))) with g the sample skewness and k the sample excess kurtosis
-(b = 1/3 for a Gaussian, 5/9 for a uniform distribution, -> 1 for two separated peaks), and the number of
-crossings of the midpoint between the two clusters that a two-means split of the samples finds (a switch
-counted once per crossing of the band between the clusters' means' third points, so that noise about one
-level is not counted) with the mean residence between switches in samples: a few samples (the trace's own
-correlation time) for a single wandering state, many for two metastable ones.
+(b = 1/3 for a Gaussian, 5/9 for a uniform distribution, -> 1 for two separated peaks), the two levels of a
+two-means split of the samples, and the switches between them (a crossing of the middle third between the two
+levels, so that noise about one level is not counted) with the mean residence between switches in samples: a few
+samples (the trace's own correlation time) for a single wandering state, many for two metastable ones.
 
   tools/pmax_histogram.py runs/sh-eps0.13/results.h5 runs/md-quench/q-2.05/results.h5 [--skip 100] [--csv F]
 """
@@ -62,12 +61,13 @@ def analyse(path, skip, bins):
         c = f["config"].attrs
         keys = ("sh_eps", "sh_noise") if "sh_eps" in c else ("gamma", "fstar")  # SH: its scene's Gamma is unused
         label = {k: c[k] for k in keys if k in c}
+    text = " ".join(f"{k}={float(v):g}" for k, v in label.items())
     x = pm[skip:]
     if len(x) < 4:
         raise SystemExit(f"pmax_histogram: {path} has {len(pm)} samples; --skip {skip} leaves {len(x)} (4 needed)")
     h, _ = np.histogram(x, bins=bins, range=(0.0, 1.0))
     lo, hi = two_means(x)
-    return dict(path=path, label=label, n=len(x), mean=float(x.mean()), std=float(x.std()), hist=h / len(x),
+    return dict(path=path, label=label, text=text, n=len(x), mean=float(x.mean()), std=float(x.std()), hist=h / len(x),
                 b=bimodality(x), lo=lo, hi=hi, switches=switches(x, lo, hi))
 
 
@@ -81,8 +81,7 @@ def main(argv=None):
     a = ap.parse_args(argv)
     rows = [analyse(p, a.skip, a.bins) for p in a.results]
     for r in rows:
-        lab = " ".join(f"{k}={float(v):g}" for k, v in r["label"].items())
-        print(f"{r['path']}  {lab}")
+        print(f"{r['path']}  {r['text']}")
         print(f"  {r['n']} samples: P_max {r['mean']:.3f} +- {r['std']:.3f}; bimodality {r['b']:.3f} "
               f"(5/9 = 0.556); two means {r['lo']:.3f} / {r['hi']:.3f}, switches {r['switches']} "
               f"(mean residence {r['n'] / (r['switches'] + 1):.1f} samples)")
@@ -94,8 +93,7 @@ def main(argv=None):
             o.write("path,label,samples,mean,std,bimodality,low,high,switches," +
                     ",".join(f"h{i}" for i in range(a.bins)) + "\n")
             for r in rows:
-                lab = " ".join(f"{k}={float(v):g}" for k, v in r["label"].items())
-                o.write(f"{r['path']},{lab},{r['n']},{r['mean']:.6g},{r['std']:.6g},{r['b']:.6g},{r['lo']:.6g},"
+                o.write(f"{r['path']},{r['text']},{r['n']},{r['mean']:.6g},{r['std']:.6g},{r['b']:.6g},{r['lo']:.6g},"
                         f"{r['hi']:.6g},{r['switches']}," + ",".join(f"{v:.6g}" for v in r["hist"]) + "\n")
         print("wrote", a.csv)
     return 0
